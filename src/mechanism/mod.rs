@@ -1,0 +1,1 @@
+//! The slider–crank mechanism with a lubricated piston-pin joint (DESIGN.md section 3).
