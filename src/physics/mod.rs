@@ -1,10 +1,16 @@
 //! Film-force models of a hydrodynamic journal bearing (DESIGN.md section 2).
 //!
-//! Every model implements [`FilmModel`]; [`FilmSpec`] names one with its options. The core is
-//! plain Rust: no FFI, no global state.
+//! Every model implements [`FilmModel`]; [`FilmSpec`] names one with its options and
+//! [`Film::new`] builds it. The core is plain Rust: no FFI, no global state.
 
+mod any;
 mod film;
+pub mod finite;
+pub mod short_bearing;
 mod spec;
 
+pub use any::Film;
 pub use film::*;
+pub use finite::Finite;
+pub use short_bearing::{Dynamic, Gumbel, Sommerfeld};
 pub use spec::*;

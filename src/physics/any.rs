@@ -1,0 +1,60 @@
+//! [`Film`]: the closed set of film models, chosen at run time from a [`FilmSpec`].
+
+use super::{
+    BearingGeometry, Dynamic, FilmCoefficients, FilmError, FilmModel, FilmOutput, FilmSpec, Finite,
+    Gumbel, Kinematics, Sommerfeld,
+};
+use serde::{Deserialize, Serialize};
+
+/// One film model of any kind. An enum rather than a trait object so that a model, with its
+/// warm start, can be cloned and serialised (FMU state save/restore).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub enum Film {
+    Sommerfeld(Sommerfeld),
+    Gumbel(Gumbel),
+    Dynamic(Dynamic),
+    Finite(Finite),
+}
+
+impl Film {
+    /// Builds the model `spec` names for `geometry`, rejecting bad parameters.
+    pub fn new(geometry: BearingGeometry, spec: &FilmSpec) -> Result<Self, FilmError> {
+        Ok(match *spec {
+            FilmSpec::Sommerfeld => Film::Sommerfeld(Sommerfeld::new(geometry)?),
+            FilmSpec::Gumbel => Film::Gumbel(Gumbel::new(geometry)?),
+            FilmSpec::Dynamic { quadrature } => Film::Dynamic(Dynamic::new(geometry, quadrature)?),
+            FilmSpec::Finite(options) => Film::Finite(Finite::new(geometry, options)?),
+        })
+    }
+
+    fn inner(&mut self) -> &mut dyn FilmModel {
+        match self {
+            Film::Sommerfeld(m) => m,
+            Film::Gumbel(m) => m,
+            Film::Dynamic(m) => m,
+            Film::Finite(m) => m,
+        }
+    }
+}
+
+impl FilmModel for Film {
+    fn geometry(&self) -> &BearingGeometry {
+        match self {
+            Film::Sommerfeld(m) => m.geometry(),
+            Film::Gumbel(m) => m.geometry(),
+            Film::Dynamic(m) => m.geometry(),
+            Film::Finite(m) => m.geometry(),
+        }
+    }
+
+    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
+        self.inner().evaluate(kinematics)
+    }
+
+    fn evaluate_linearized(
+        &mut self,
+        kinematics: &Kinematics,
+    ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
+        self.inner().evaluate_linearized(kinematics)
+    }
+}
