@@ -7,5 +7,6 @@
 //! Conventions (frames, signs, units) are those of `shared/DESIGN.md` section 1: SI units
 //! everywhere, force = force of the film on the journal, `K = -dF/de`, `C = -dF/dv`.
 
+pub mod master;
 pub mod mechanism;
 pub mod physics;

@@ -1,0 +1,359 @@
+//! The two coupling algorithms between the JournalBearing (algebraic: F from e, v, omega) and
+//! the SliderCrank (all the states) slaves (DESIGN.md section 6).
+
+use nalgebra::{Matrix2, Vector2};
+
+use super::slave::{Slave, StepOutcome};
+use super::{CommunicationPoint, MasterError};
+
+/// How the master exchanges the film force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Coupling {
+    /// Fixed step, Gauss–Seidel, force held constant over the step (what generic masters do).
+    /// Explicit in the squeeze-film damping: stable only for `step_s` ≲ 2 m / C_max.
+    ZeroOrderHold { step_s: f64 },
+    /// The bearing's F, K, C (and dF/domega) at the step's start go to the mechanism, which
+    /// integrates the linearised force implicitly; the step adapts so the linear prediction of
+    /// F at the step's end matches the bearing's actual force within `rtol`·|F| + `atol_n`.
+    Linearized {
+        rtol: f64,
+        atol_n: f64,
+        initial_step_s: f64,
+        min_step_s: f64,
+        max_step_s: f64,
+    },
+}
+
+impl Coupling {
+    pub fn linearized_default() -> Self {
+        Coupling::Linearized {
+            rtol: 1e-3,
+            atol_n: 1e-3,
+            initial_step_s: 1e-6,
+            min_step_s: 1e-12,
+            max_step_s: 1e-3,
+        }
+    }
+}
+
+/// Names of the exchanged variables (the contract of DESIGN.md section 4).
+const KINEMATICS: [&str; 5] = ["e_x", "e_y", "v_x", "v_y", "omega"];
+const CRANK_EXTRA: [&str; 2] = ["q", "q_dot"];
+const FORCE: [&str; 2] = ["F_x", "F_y"];
+const COEFFICIENTS: [&str; 8] = [
+    "K_xx", "K_xy", "K_yx", "K_yy", "C_xx", "C_xy", "C_yx", "C_yy",
+];
+const BEARING_EXTRA: [&str; 2] = ["eps", "h_min"];
+const REFERENCES: [&str; 4] = ["e_x_ref", "e_y_ref", "v_x_ref", "v_y_ref"];
+const OMEGA_TERMS: [&str; 3] = ["dF_x_domega", "dF_y_domega", "omega_ref"];
+
+/// Value references resolved once, so the step loop works with numbers only.
+struct Wiring {
+    crank_out: Vec<u32>,
+    bearing_in: Vec<u32>,
+    bearing_force: Vec<u32>,
+    bearing_out: Vec<u32>,
+    bearing_omega: u32,
+    crank_force: Vec<u32>,
+    crank_linear: Option<Vec<u32>>,
+    crank_omega_terms: Option<Vec<u32>>,
+}
+
+impl Wiring {
+    fn new(bearing: &Slave, crank: &Slave, linearized: bool) -> Result<Self, MasterError> {
+        let crank_out: Vec<&str> = KINEMATICS.iter().chain(&CRANK_EXTRA).copied().collect();
+        let bearing_out: Vec<&str> = FORCE
+            .iter()
+            .chain(&COEFFICIENTS)
+            .chain(&BEARING_EXTRA)
+            .copied()
+            .collect();
+        let crank_linear = if linearized {
+            let names: Vec<&str> = COEFFICIENTS.iter().chain(&REFERENCES).copied().collect();
+            Some(crank.real_refs(&names)?)
+        } else {
+            None
+        };
+        // The omega terms are an optional refinement: use them when both sides offer them.
+        let crank_omega_terms = if linearized && OMEGA_TERMS.iter().all(|n| crank.has_real(n)) {
+            Some(crank.real_refs(&OMEGA_TERMS)?)
+        } else {
+            None
+        };
+        Ok(Self {
+            crank_out: crank.real_refs(&crank_out)?,
+            bearing_in: bearing.real_refs(&KINEMATICS)?,
+            bearing_force: bearing.real_refs(&FORCE)?,
+            bearing_out: bearing.real_refs(&bearing_out)?,
+            bearing_omega: bearing.real_refs(&["omega"])?[0],
+            crank_force: crank.real_refs(&FORCE)?,
+            crank_linear,
+            crank_omega_terms,
+        })
+    }
+}
+
+/// The mechanism's outputs at a communication point.
+#[derive(Debug, Clone, Copy)]
+struct CrankOutputs {
+    e: Vector2<f64>,
+    v: Vector2<f64>,
+    omega: f64,
+    q: f64,
+    q_dot: f64,
+}
+
+/// The bearing's outputs for given inputs.
+#[derive(Debug, Clone, Copy)]
+struct BearingOutputs {
+    force: Vector2<f64>,
+    stiffness: Matrix2<f64>,
+    damping: Matrix2<f64>,
+    eps: f64,
+    h_min: f64,
+}
+
+/// Statistics of a coupled run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CouplingStats {
+    pub accepted_steps: usize,
+    pub rejected_steps: usize,
+    /// Bearing evaluations (fmi2GetReal of the force after new inputs).
+    pub force_evaluations: usize,
+    pub smallest_step_s: f64,
+    pub largest_step_s: f64,
+}
+
+pub(super) struct Coupler<'a> {
+    bearing: &'a mut Slave,
+    crank: &'a mut Slave,
+    wiring: Wiring,
+    pub stats: CouplingStats,
+}
+
+impl<'a> Coupler<'a> {
+    pub fn new(
+        bearing: &'a mut Slave,
+        crank: &'a mut Slave,
+        coupling: &Coupling,
+    ) -> Result<Self, MasterError> {
+        let linearized = matches!(coupling, Coupling::Linearized { .. });
+        let wiring = Wiring::new(bearing, crank, linearized)?;
+        Ok(Self {
+            bearing,
+            crank,
+            wiring,
+            stats: CouplingStats {
+                smallest_step_s: f64::INFINITY,
+                ..Default::default()
+            },
+        })
+    }
+
+    fn crank_outputs(&mut self) -> Result<CrankOutputs, MasterError> {
+        let mut y = [0.0; 7];
+        self.crank.get_reals(&self.wiring.crank_out, &mut y)?;
+        Ok(CrankOutputs {
+            e: Vector2::new(y[0], y[1]),
+            v: Vector2::new(y[2], y[3]),
+            omega: y[4],
+            q: y[5],
+            q_dot: y[6],
+        })
+    }
+
+    /// Hands the kinematics to the bearing and reads its outputs (direct feed-through).
+    fn bearing_outputs(&mut self, kin: &CrankOutputs) -> Result<BearingOutputs, MasterError> {
+        let inputs = [kin.e.x, kin.e.y, kin.v.x, kin.v.y, kin.omega];
+        self.bearing.set_reals(&self.wiring.bearing_in, &inputs)?;
+        let mut y = [0.0; 12];
+        self.bearing.get_reals(&self.wiring.bearing_out, &mut y)?;
+        self.stats.force_evaluations += 1;
+        if y.iter().any(|v| !v.is_finite()) {
+            return Err(MasterError::Protocol(format!(
+                "{} returned a non-finite output {y:?}",
+                self.bearing.path().display()
+            )));
+        }
+        Ok(BearingOutputs {
+            force: Vector2::new(y[0], y[1]),
+            stiffness: Matrix2::new(y[2], y[3], y[4], y[5]),
+            damping: Matrix2::new(y[6], y[7], y[8], y[9]),
+            eps: y[10],
+            h_min: y[11],
+        })
+    }
+
+    fn point(t_s: f64, kin: &CrankOutputs, film: &BearingOutputs) -> CommunicationPoint {
+        CommunicationPoint {
+            t_s,
+            q_rad: kin.q,
+            q_dot_rad_s: kin.q_dot,
+            e_m: kin.e,
+            v_m_s: kin.v,
+            omega_rad_s: kin.omega,
+            force_n: film.force,
+            eps: film.eps,
+            h_min_m: film.h_min,
+        }
+    }
+
+    fn collapse(&self, t_s: f64, kin: &CrankOutputs) -> MasterError {
+        MasterError::FilmCollapse {
+            t_s,
+            e_m: [kin.e.x, kin.e.y],
+            v_m_s: [kin.v.x, kin.v.y],
+        }
+    }
+
+    /// Fixed-step Gauss–Seidel with the force held over the step.
+    pub fn run_zero_order_hold(
+        &mut self,
+        end_s: f64,
+        step_s: f64,
+        record: &mut dyn FnMut(CommunicationPoint),
+    ) -> Result<(), MasterError> {
+        let mut t = 0.0;
+        let mut kin = self.crank_outputs()?;
+        let mut film = self.bearing_outputs(&kin)?;
+        record(Self::point(t, &kin, &film));
+        let steps = (end_s / step_s).ceil() as usize;
+        for n in 0..steps {
+            let h = (end_s - t).min(step_s);
+            let force = [film.force.x, film.force.y];
+            self.crank.set_reals(&self.wiring.crank_force, &force)?;
+            if self.crank.do_step(t, h)? == StepOutcome::Discarded {
+                return Err(self.collapse(t, &kin));
+            }
+            if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
+                return Err(self.collapse(t, &kin));
+            }
+            t = if n + 1 == steps { end_s } else { t + h };
+            kin = self.crank_outputs()?;
+            film = match self.bearing_outputs(&kin) {
+                Ok(f) => f,
+                Err(e) => return Err(self.diagnose(e, t, &kin)),
+            };
+            self.note_step(h);
+            record(Self::point(t, &kin, &film));
+        }
+        Ok(())
+    }
+
+    /// A bearing failure with eps >= 1 is a film collapse; anything else stays as it is.
+    fn diagnose(&self, error: MasterError, t_s: f64, kin: &CrankOutputs) -> MasterError {
+        match error {
+            MasterError::Protocol(_) | MasterError::FmiCall { .. } => self.collapse(t_s, kin),
+            other => other,
+        }
+    }
+
+    fn note_step(&mut self, h: f64) {
+        self.stats.accepted_steps += 1;
+        self.stats.smallest_step_s = self.stats.smallest_step_s.min(h);
+        self.stats.largest_step_s = self.stats.largest_step_s.max(h);
+    }
+
+    /// Adaptive linearised coupling with step rejection through FMU state save/restore.
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_linearized(
+        &mut self,
+        end_s: f64,
+        rtol: f64,
+        atol_n: f64,
+        initial_step_s: f64,
+        min_step_s: f64,
+        max_step_s: f64,
+        record: &mut dyn FnMut(CommunicationPoint),
+    ) -> Result<(), MasterError> {
+        let linear_refs = self.wiring.crank_linear.clone().expect("linearized wiring");
+        let omega_refs = self.wiring.crank_omega_terms.clone();
+        let mut t = 0.0;
+        let mut h = initial_step_s.min(max_step_s);
+        let mut kin = self.crank_outputs()?;
+        let mut film = self.bearing_outputs(&kin)?;
+        record(Self::point(t, &kin, &film));
+        while t < end_s {
+            h = h.min(end_s - t);
+            let d_force_d_omega = self.force_per_omega(&omega_refs)?;
+            self.crank.save_state()?;
+            self.bearing.save_state()?;
+            let mut linear = [0.0; 12];
+            linear[..4].copy_from_slice(film.stiffness.transpose().as_slice());
+            linear[4..8].copy_from_slice(film.damping.transpose().as_slice());
+            linear[8..].copy_from_slice(&[kin.e.x, kin.e.y, kin.v.x, kin.v.y]);
+            self.crank
+                .set_reals(&self.wiring.crank_force, &[film.force.x, film.force.y])?;
+            self.crank.set_reals(&linear_refs, &linear)?;
+            if let (Some(refs), Some(d)) = (&omega_refs, d_force_d_omega) {
+                self.crank.set_reals(refs, &[d.x, d.y, kin.omega])?;
+            }
+            let outcome = self.crank.do_step(t, h)?;
+            let trial = if outcome == StepOutcome::Completed {
+                let next_kin = self.crank_outputs()?;
+                self.bearing_outputs(&next_kin).ok().map(|f| (next_kin, f))
+            } else {
+                None
+            };
+            let Some((next_kin, next_film)) = trial else {
+                // Discarded step or a film that collapsed within it: retry smaller.
+                self.reject(&kin)?;
+                h *= 0.25;
+                if h < min_step_s {
+                    return Err(self.collapse(t, &kin));
+                }
+                continue;
+            };
+            let predicted = film.force
+                - film.stiffness * (next_kin.e - kin.e)
+                - film.damping * (next_kin.v - kin.v)
+                + d_force_d_omega.unwrap_or_default() * (next_kin.omega - kin.omega);
+            let scale = atol_n + rtol * next_film.force.norm().max(film.force.norm());
+            let error = (next_film.force - predicted).norm() / scale;
+            // The prediction error of a linearisation is second order in the step.
+            let factor = (0.9 / error.max(1e-12).sqrt()).clamp(0.2, 2.0);
+            if error > 1.0 && h > min_step_s {
+                self.reject(&kin)?;
+                h = (h * factor).max(min_step_s);
+                continue;
+            }
+            if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
+                return Err(self.collapse(t, &kin));
+            }
+            self.note_step(h);
+            t = if end_s - (t + h) < 1e-12 * end_s {
+                end_s
+            } else {
+                t + h
+            };
+            kin = next_kin;
+            film = next_film;
+            record(Self::point(t, &kin, &film));
+            h = (h * factor).min(max_step_s);
+        }
+        Ok(())
+    }
+
+    /// dF/domega from the bearing's directional derivative, when the crank can use it.
+    fn force_per_omega(
+        &mut self,
+        omega_refs: &Option<Vec<u32>>,
+    ) -> Result<Option<Vector2<f64>>, MasterError> {
+        if omega_refs.is_none() {
+            return Ok(None);
+        }
+        let mut d = [0.0; 2];
+        let (force, omega) = (self.wiring.bearing_force.clone(), self.wiring.bearing_omega);
+        self.bearing.directional_derivative(&force, omega, &mut d)?;
+        Ok(Some(Vector2::new(d[0], d[1])))
+    }
+
+    fn reject(&mut self, kin: &CrankOutputs) -> Result<(), MasterError> {
+        self.stats.rejected_steps += 1;
+        self.crank.restore_state()?;
+        self.bearing.restore_state()?;
+        // The bearing's inputs were moved to the trial point; put them back.
+        let inputs = [kin.e.x, kin.e.y, kin.v.x, kin.v.y, kin.omega];
+        self.bearing.set_reals(&self.wiring.bearing_in, &inputs)
+    }
+}

@@ -1,0 +1,219 @@
+//! One co-simulation slave: an FMI 2.0 CS FMU loaded from its `.fmu` file through the `fmi`
+//! crate's importer, with its variables looked up by name.
+//!
+//! This is the only place the master touches FMI; everything above it works with names and
+//! plain numbers.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
+use fmi::fmi2::{Fmi2Error, Fmi2Status};
+use fmi::schema::fmi2::ScalarVariableElement;
+use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
+
+use super::MasterError;
+
+/// Outcome of one `fmi2DoStep` that the master can act on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    Completed,
+    /// The slave refused the step (e.g. film collapse); its state is as before the step's end
+    /// is unknown, so the master restores a saved state.
+    Discarded,
+}
+
+/// A loaded, instantiated FMU.
+pub struct Slave {
+    // Field order matters: the instance (and its loaded library) is dropped before the import,
+    // which deletes the unpacked archive.
+    instance: InstanceCS,
+    _import: Fmi2Import,
+    path: PathBuf,
+    real_refs: HashMap<String, u32>,
+    integer_refs: HashMap<String, u32>,
+    saved: Option<FmuState>,
+}
+
+impl Slave {
+    /// Unpacks `path`, reads its modelDescription.xml and instantiates it for co-simulation.
+    pub fn load(path: &Path, instance_name: &str) -> Result<Self, MasterError> {
+        let fail = |reason: String| MasterError::FmuLoad {
+            path: path.to_path_buf(),
+            reason,
+        };
+        if !path.is_file() {
+            return Err(fail("no such file".into()));
+        }
+        let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| fail(e.to_string()))?;
+        let description = import.model_description();
+        let mut real_refs = HashMap::new();
+        let mut integer_refs = HashMap::new();
+        for variable in description.get_model_variables() {
+            match variable.elem {
+                ScalarVariableElement::Real(_) => {
+                    real_refs.insert(variable.name.clone(), variable.value_reference);
+                }
+                ScalarVariableElement::Integer(_) | ScalarVariableElement::Enumeration => {
+                    integer_refs.insert(variable.name.clone(), variable.value_reference);
+                }
+                _ => {}
+            }
+        }
+        let instance = import
+            .instantiate_cs(instance_name, false, true)
+            .map_err(|e| fail(format!("fmi2Instantiate failed ({e}); see the FMU's log")))?;
+        Ok(Self {
+            instance,
+            _import: import,
+            path: path.to_path_buf(),
+            real_refs,
+            integer_refs,
+            saved: None,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// True when the FMU declares a Real variable of this name.
+    pub fn has_real(&self, name: &str) -> bool {
+        self.real_refs.contains_key(name)
+    }
+
+    /// Value references of Real variables, in the order of `names`.
+    pub fn real_refs(&self, names: &[&str]) -> Result<Vec<u32>, MasterError> {
+        names
+            .iter()
+            .map(|name| {
+                self.real_refs
+                    .get(*name)
+                    .copied()
+                    .ok_or_else(|| self.unknown(name))
+            })
+            .collect()
+    }
+
+    fn unknown(&self, name: &str) -> MasterError {
+        MasterError::UnknownVariable {
+            fmu: self.path.clone(),
+            name: name.to_string(),
+        }
+    }
+
+    pub fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), MasterError> {
+        let status = self.instance.set_real(refs, values);
+        self.check(status, "fmi2SetReal")
+    }
+
+    pub fn get_reals(&mut self, refs: &[u32], values: &mut [f64]) -> Result<(), MasterError> {
+        let status = self.instance.get_real(refs, values);
+        self.check(status, "fmi2GetReal")
+    }
+
+    /// Sets a Real parameter by name.
+    pub fn set_real_by_name(&mut self, name: &str, value: f64) -> Result<(), MasterError> {
+        let vr = self.real_refs(&[name])?;
+        self.set_reals(&vr, &[value])
+    }
+
+    /// Sets an Integer or Enumeration parameter by name.
+    pub fn set_integer_by_name(&mut self, name: &str, value: i32) -> Result<(), MasterError> {
+        let vr = *self
+            .integer_refs
+            .get(name)
+            .ok_or_else(|| self.unknown(name))?;
+        let status = self.instance.set_integer(&[vr], &[value]);
+        self.check(status, "fmi2SetInteger")
+    }
+
+    /// setupExperiment + enterInitializationMode; parameters go in between this and `exit_init`.
+    pub fn enter_init(&mut self, start_s: f64, stop_s: f64) -> Result<(), MasterError> {
+        let result =
+            FmiInstance::enter_initialization_mode(&mut self.instance, None, start_s, Some(stop_s));
+        self.check(result, "fmi2EnterInitializationMode")
+    }
+
+    pub fn exit_init(&mut self) -> Result<(), MasterError> {
+        let result = FmiInstance::exit_initialization_mode(&mut self.instance);
+        self.check(result, "fmi2ExitInitializationMode")
+    }
+
+    pub fn do_step(&mut self, t_s: f64, h_s: f64) -> Result<StepOutcome, MasterError> {
+        match self.instance.do_step(t_s, h_s, true) {
+            Ok(_) => Ok(StepOutcome::Completed),
+            Err(Fmi2Error::Discard) => Ok(StepOutcome::Discarded),
+            Err(e) => Err(self.call_failed("fmi2DoStep", e)),
+        }
+    }
+
+    /// d(unknowns)/d(known) for one known input, by fmi2GetDirectionalDerivative.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        known: u32,
+        out: &mut [f64],
+    ) -> Result<(), MasterError> {
+        // The importer (fmi 0.8) asserts known.len() == unknown.len(); repeating the known
+        // reference with a zero seed gives the same single-direction derivative.
+        let known_refs = vec![known; unknowns.len()];
+        let mut seed = vec![0.0; unknowns.len()];
+        seed[0] = 1.0;
+        let result = self
+            .instance
+            .get_directional_derivative(unknowns, &known_refs, &seed, out);
+        self.check(result, "fmi2GetDirectionalDerivative")
+    }
+
+    /// Saves the slave's state in its one reusable slot (fmi2GetFMUstate).
+    pub fn save_state(&mut self) -> Result<(), MasterError> {
+        match &self.saved {
+            Some(state) => {
+                let status = self.instance.update_fmu_state(state);
+                self.check(status.ok(), "fmi2GetFMUstate")
+            }
+            None => {
+                let state = self
+                    .instance
+                    .get_fmu_state()
+                    .map_err(|e| self.call_failed("fmi2GetFMUstate", e))?;
+                self.saved = Some(state);
+                Ok(())
+            }
+        }
+    }
+
+    /// Restores the state saved by [`Slave::save_state`] (fmi2SetFMUstate).
+    pub fn restore_state(&mut self) -> Result<(), MasterError> {
+        let Some(state) = &self.saved else {
+            return Err(MasterError::Protocol(
+                "restore_state called before save_state".into(),
+            ));
+        };
+        let status: Fmi2Status = self.instance.set_fmu_state(state);
+        self.check(status.ok(), "fmi2SetFMUstate")
+    }
+
+    pub fn terminate(&mut self) -> Result<(), MasterError> {
+        let result = FmiInstance::terminate(&mut self.instance);
+        self.check(result, "fmi2Terminate")
+    }
+
+    fn check<T>(
+        &self,
+        result: Result<T, Fmi2Error>,
+        call: &'static str,
+    ) -> Result<(), MasterError> {
+        result.map(|_| ()).map_err(|e| self.call_failed(call, e))
+    }
+
+    fn call_failed(&self, call: &'static str, status: Fmi2Error) -> MasterError {
+        MasterError::FmiCall {
+            fmu: self.path.clone(),
+            call,
+            status: status.to_string(),
+        }
+    }
+}
