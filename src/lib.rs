@@ -10,3 +10,4 @@
 pub mod master;
 pub mod mechanism;
 pub mod physics;
+pub mod study;

@@ -1,0 +1,280 @@
+//! `cosim`: run the slider–crank with a lubricated piston pin, coupled through FMI 2.0.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use lubejoint::master::{write_csv, Coupling};
+use lubejoint::physics::{Cavitation, Quadrature};
+use lubejoint::study::{self, Case, CaseCoupling, Drive, Gravity, ModelChoice};
+
+#[derive(Parser)]
+#[command(
+    name = "cosim",
+    version,
+    about = "Co-simulate a slider-crank whose piston pin runs in a hydrodynamic journal bearing",
+    long_about = "Couples JournalBearing.fmu (film force from eccentricity and velocities) to \
+SliderCrank.fmu (the mechanism) through FMI 2.0 co-simulation, after Daniel, Machado & Cavalca, \
+Mech. Mach. Theory 99 (2016). All quantities are SI. The defaults are the paper's case: \
+D = 20 mm, c = 20 um, mu = 0.0117 Pa.s, free crank starting at 250 rad/s from top dead centre, \
+gravity along the slider axis."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one case and write its time series (sampled at uniform crank angle) to a CSV file.
+    Run(RunArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModelArg {
+    /// Infinitely short bearing, full film (pressure integrated over 2 pi)
+    Sommerfeld,
+    /// Infinitely short bearing, half film fixed to the line of centres
+    Gumbel,
+    /// Infinitely short bearing, positive half film moving with the squeeze term (the paper's model)
+    Dynamic,
+    /// Full 2-D Reynolds equation by finite volumes, p >= 0
+    Finite,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CouplingArg {
+    /// Fixed step, force held over the step (needs tiny steps near contact: set --step)
+    Zoh,
+    /// Force linearised with the bearing's K and C, adaptive step (recommended)
+    Linearized,
+    /// One ODE with the film model inside, no FMI: the reference
+    Monolithic,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CavitationArg {
+    /// p >= 0 complementarity (Reynolds / Swift-Stieber boundary condition)
+    Reynolds,
+    /// Solve the linear problem, then zero negative pressures
+    Clip,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum QuadratureArg {
+    /// Closed-form integrals over the moving limits
+    Exact,
+    /// The paper's rectangle rule (see --rectangle-points)
+    Rectangle,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DriveArg {
+    /// No torque on the crank; it starts at --crank-speed (the paper)
+    Free,
+    /// The crank turns at --crank-speed whatever the load
+    ConstantSpeed,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GravityArg {
+    /// Along +X, the slider axis (the paper)
+    AlongX,
+    /// Along -Y
+    MinusY,
+    /// No gravity
+    Off,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Film model of the piston-pin bearing
+    #[arg(long, value_enum, default_value = "dynamic")]
+    model: ModelArg,
+    /// Length-to-diameter ratio L/D of the bearing (paper: 0.2, 0.3, 0.4, 0.5, 1.0)
+    #[arg(long, default_value_t = 0.5)]
+    ld: f64,
+    /// Cavitation treatment of the finite model
+    #[arg(long, value_enum, default_value = "reynolds")]
+    cavitation: CavitationArg,
+    /// Finite-volume mesh, cells around x cells along (paper: 30x30)
+    #[arg(long, default_value = "30x30", value_parser = parse_mesh)]
+    mesh: (usize, usize),
+    /// How the dynamic model integrates the pressure
+    #[arg(long, value_enum, default_value = "exact")]
+    quadrature: QuadratureArg,
+    /// Points of the rectangle rule (paper: 100)
+    #[arg(long, default_value_t = 100)]
+    rectangle_points: usize,
+    /// Crank revolutions to simulate (the paper compares after the 4th)
+    #[arg(long, default_value_t = 5.0)]
+    revolutions: f64,
+    /// How the bearing and the mechanism are coupled
+    #[arg(long, value_enum, default_value = "linearized")]
+    coupling: CouplingArg,
+    /// Communication step of --coupling zoh [s]
+    #[arg(long, default_value_t = 1e-7)]
+    step: f64,
+    /// Relative tolerance on the force predicted over a communication step (--coupling linearized)
+    #[arg(long, default_value_t = 1e-3)]
+    coupling_rtol: f64,
+    /// Relative tolerance of the mechanism's integrator
+    #[arg(long, default_value_t = 1e-6)]
+    rtol: f64,
+    /// Crank drive
+    #[arg(long, value_enum, default_value = "free")]
+    drive: DriveArg,
+    /// Initial (free) or constant crank speed [rad/s]
+    #[arg(long, default_value_t = 250.0)]
+    crank_speed: f64,
+    /// Direction of gravity (9.81 m/s^2)
+    #[arg(long, value_enum, default_value = "along-x")]
+    gravity: GravityArg,
+    /// Output samples per crank revolution (uniform in crank angle)
+    #[arg(long, default_value_t = 360)]
+    points_per_rev: usize,
+    /// The bearing FMU
+    #[arg(long, default_value = "fmu-build/JournalBearing.fmu")]
+    bearing_fmu: PathBuf,
+    /// The mechanism FMU
+    #[arg(long, default_value = "fmu-build/SliderCrank.fmu")]
+    crank_fmu: PathBuf,
+    /// CSV file to write (columns time,q,e_x,e_y,v_x,v_y,F_x,F_y,h_min,eps,omega,q_dot; SI)
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn parse_mesh(text: &str) -> Result<(usize, usize), String> {
+    let (a, b) = text
+        .split_once('x')
+        .ok_or_else(|| format!("mesh '{text}' is not of the form N_THETAxN_Z, e.g. 30x30"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("mesh '{text}': '{s}' is not a whole number"))
+    };
+    let mesh = (parse(a)?, parse(b)?);
+    if mesh.0 < 4 || mesh.1 < 4 {
+        return Err(format!("mesh '{text}': at least 4 cells in each direction"));
+    }
+    Ok(mesh)
+}
+
+fn positive(name: &str, value: f64) -> Result<(), String> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("--{name} must be a finite number > 0, got {value}"))
+    }
+}
+
+impl RunArgs {
+    fn case(&self) -> Result<Case, String> {
+        positive("ld", self.ld)?;
+        positive("revolutions", self.revolutions)?;
+        positive("step", self.step)?;
+        positive("coupling-rtol", self.coupling_rtol)?;
+        positive("rtol", self.rtol)?;
+        positive("crank-speed", self.crank_speed)?;
+        if self.points_per_rev == 0 {
+            return Err("--points-per-rev must be at least 1".into());
+        }
+        if self.rectangle_points == 0 {
+            return Err("--rectangle-points must be at least 1".into());
+        }
+        let model = match self.model {
+            ModelArg::Sommerfeld => ModelChoice::Sommerfeld,
+            ModelArg::Gumbel => ModelChoice::Gumbel,
+            ModelArg::Dynamic => ModelChoice::Dynamic,
+            ModelArg::Finite => ModelChoice::Finite,
+        };
+        let mut case = Case::paper(model, self.ld);
+        case.quadrature = match self.quadrature {
+            QuadratureArg::Exact => Quadrature::Exact,
+            QuadratureArg::Rectangle => Quadrature::Rectangle {
+                points: self.rectangle_points,
+            },
+        };
+        case.finite.n_theta = self.mesh.0;
+        case.finite.n_z = self.mesh.1;
+        case.finite.cavitation = match self.cavitation {
+            CavitationArg::Reynolds => Cavitation::Reynolds,
+            CavitationArg::Clip => Cavitation::Clip,
+        };
+        case.revolutions = self.revolutions;
+        case.coupling = match self.coupling {
+            CouplingArg::Zoh => CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: self.step }),
+            CouplingArg::Linearized => {
+                let mut coupling = Coupling::linearized_default();
+                if let Coupling::Linearized { rtol, .. } = &mut coupling {
+                    *rtol = self.coupling_rtol;
+                }
+                CaseCoupling::Fmi(coupling)
+            }
+            CouplingArg::Monolithic => CaseCoupling::Monolithic,
+        };
+        case.integrator_rtol = self.rtol;
+        case.drive = match self.drive {
+            DriveArg::Free => Drive::Free,
+            DriveArg::ConstantSpeed => Drive::ConstantSpeed,
+        };
+        case.crank_speed_rad_s = self.crank_speed;
+        case.gravity = match self.gravity {
+            GravityArg::AlongX => Gravity::AlongX,
+            GravityArg::MinusY => Gravity::MinusY,
+            GravityArg::Off => Gravity::Off,
+        };
+        case.points_per_revolution = self.points_per_rev;
+        case.bearing_fmu = self.bearing_fmu.clone();
+        case.crank_fmu = self.crank_fmu.clone();
+        Ok(case)
+    }
+}
+
+/// A bar over simulated time; indicatif hides it when stderr is not a terminal.
+fn progress_bar(end_s: f64) -> ProgressBar {
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {percent}% {msg}")
+            .expect("static template"),
+    );
+    bar.set_message(format!("of {end_s:.4} s simulated"));
+    bar
+}
+
+fn run(args: &RunArgs) -> Result<(), String> {
+    let case = args.case()?;
+    let end_s = case.end_time_s();
+    let bar = progress_bar(end_s);
+    let mut progress = |t: f64| bar.set_position((1000.0 * t / end_s) as u64);
+    let result = study::run_case(&case, &mut progress).map_err(|e| e.to_string());
+    bar.finish_and_clear();
+    let result = result?;
+    write_csv(&args.out, &result.samples).map_err(|e| e.to_string())?;
+    eprintln!(
+        "{} samples written to {} ({} steps, {} force evaluations, {:.2} s wall)",
+        result.samples.len(),
+        args.out.display(),
+        result.steps,
+        result.force_evaluations,
+        result.wall_s
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let cli = Cli::parse();
+    let outcome = match &cli.command {
+        Command::Run(args) => run(args),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("cosim: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
