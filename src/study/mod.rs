@@ -1,6 +1,9 @@
 //! The paper's study: cases, the global error of its Eq. 26, tables, figures and the report.
 
 mod case;
+pub mod errors;
+pub mod paper;
+pub mod plots;
 
 pub use case::{Case, CaseCoupling, CaseResult, Drive, Gravity, ModelChoice};
 

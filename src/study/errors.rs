@@ -1,0 +1,61 @@
+//! The paper's global error (its Eq. 26): relative RMS of a model's signal against the
+//! reference's, over the same samples.
+
+use crate::master::CommunicationPoint;
+
+/// sqrt(Σ(model − reference)²/N) / sqrt(Σ reference²/N), or `None` when the reference is zero
+/// or the signals have different lengths.
+pub fn relative_rms(model: &[f64], reference: &[f64]) -> Option<f64> {
+    if model.len() != reference.len() || model.is_empty() {
+        return None;
+    }
+    let difference: f64 = model
+        .iter()
+        .zip(reference)
+        .map(|(m, r)| (m - r).powi(2))
+        .sum();
+    let norm: f64 = reference.iter().map(|r| r * r).sum();
+    (norm > 0.0).then(|| (difference / norm).sqrt())
+}
+
+/// Global errors [%] of (e_x, e_y, F_x, F_y) between two runs sampled at the same crank
+/// angles, over the samples with crank angle in [from_rad, to_rad] (e.g. the 5th revolution).
+pub fn global_errors_percent(
+    model: &[CommunicationPoint],
+    reference: &[CommunicationPoint],
+    from_rad: f64,
+    to_rad: f64,
+) -> Option<[f64; 4]> {
+    let window = |run: &[CommunicationPoint]| -> Vec<CommunicationPoint> {
+        run.iter()
+            .filter(|p| p.q_rad >= from_rad - 1e-9 && p.q_rad <= to_rad + 1e-9)
+            .copied()
+            .collect()
+    };
+    let (a, b) = (window(model), window(reference));
+    let signal = |run: &[CommunicationPoint], k: usize| -> Vec<f64> {
+        run.iter()
+            .map(|p| [p.e_m.x, p.e_m.y, p.force_n.x, p.force_n.y][k])
+            .collect()
+    };
+    let mut out = [0.0; 4];
+    for (k, slot) in out.iter_mut().enumerate() {
+        *slot = 100.0 * relative_rms(&signal(&a, k), &signal(&b, k))?;
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_rms_of_a_scaled_signal_is_the_scale_error() {
+        // model = 1.1 × reference ⇒ the relative RMS is exactly 0.1, whatever the signal.
+        let reference: Vec<f64> = (0..100).map(|i| (i as f64 * 0.1).sin()).collect();
+        let model: Vec<f64> = reference.iter().map(|r| 1.1 * r).collect();
+        assert!((relative_rms(&model, &reference).unwrap() - 0.1).abs() < 1e-12);
+        assert_eq!(relative_rms(&model[..3], &reference), None);
+        assert_eq!(relative_rms(&[1.0], &[0.0]), None);
+    }
+}

@@ -1,0 +1,273 @@
+//! Figures shaped like the paper's Figs. 7–16: the orbit inside the clearance circle, the
+//! minimum film thickness and the film forces against crank angle, all models overlaid.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::master::CommunicationPoint;
+
+/// One overlaid curve: a label and the samples of one run (already windowed).
+pub struct Curve<'a> {
+    pub label: &'a str,
+    pub samples: &'a [CommunicationPoint],
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(0, 0, 0),
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+];
+
+/// Fonts are not compiled in: the first plot reads a TrueType font from the system
+/// (Debian's fonts-dejavu-core, which `cargo xtask` installs when missing).
+const FONT_CANDIDATES: [&str; 3] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+];
+
+fn ensure_font() -> Result<(), String> {
+    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
+    REGISTERED
+        .get_or_init(|| {
+            let bytes = FONT_CANDIDATES
+                .iter()
+                .find_map(|p| std::fs::read(p).ok())
+                .ok_or_else(|| {
+                    format!(
+                        "no TrueType font found (looked for {}); install fonts-dejavu-core",
+                        FONT_CANDIDATES.join(", ")
+                    )
+                })?;
+            // plotters keeps fonts for the life of the process.
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+                .map_err(|_| "the font file is not a valid TrueType font".to_string())
+        })
+        .clone()
+}
+
+type PlotResult = Result<(), String>;
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-12);
+    (lo - pad, hi + pad)
+}
+
+/// Crank angle within its revolution [deg].
+fn crank_deg(p: &CommunicationPoint) -> f64 {
+    p.q_rad.to_degrees().rem_euclid(360.0)
+}
+
+/// A signal against crank angle, e.g. `h_min` in µm.
+fn against_crank_angle(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    curves: &[Curve],
+    signal: &dyn Fn(&CommunicationPoint) -> f64,
+) -> PlotResult {
+    ensure_font()?;
+    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (y0, y1) = range(curves.iter().flat_map(|c| c.samples.iter().map(signal)));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..360.0, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("crank angle [deg]")
+        .y_desc(y_label)
+        .draw()
+        .map_err(err)?;
+    for (i, curve) in curves.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        // Split where the crank angle wraps so no line crosses the plot.
+        let mut segment: Vec<(f64, f64)> = Vec::new();
+        let mut segments = Vec::new();
+        for p in curve.samples {
+            let x = crank_deg(p);
+            if segment.last().is_some_and(|&(last, _)| x < last) {
+                segments.push(std::mem::take(&mut segment));
+            }
+            segment.push((x, signal(p)));
+        }
+        segments.push(segment);
+        for (k, points) in segments.into_iter().enumerate() {
+            let series = chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .map_err(err)?;
+            if k == 0 {
+                series.label(curve.label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// The journal's orbit e/c inside the clearance circle.
+fn orbit(path: &Path, title: &str, clearance_m: f64, curves: &[Curve]) -> PlotResult {
+    ensure_font()?;
+    let root = BitMapBackend::new(path, (700, 700)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-1.1..1.1, -1.1..1.1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("e_x / c")
+        .y_desc("e_y / c")
+        .draw()
+        .map_err(err)?;
+    let circle: Vec<(f64, f64)> = (0..=360)
+        .map(|i| {
+            let a = (i as f64).to_radians();
+            (a.cos(), a.sin())
+        })
+        .collect();
+    chart
+        .draw_series(LineSeries::new(circle, BLACK.stroke_width(1)))
+        .map_err(err)?
+        .label("clearance")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    for (i, curve) in curves.iter().enumerate() {
+        let color = COLORS[(i + 1) % COLORS.len()];
+        let points = curve
+            .samples
+            .iter()
+            .map(|p| (p.e_m.x / clearance_m, p.e_m.y / clearance_m));
+        chart
+            .draw_series(LineSeries::new(points, color.stroke_width(2)))
+            .map_err(err)?
+            .label(curve.label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// Writes the four figures of one L/D into `dir`; returns their paths.
+pub fn figures_for_ratio(
+    dir: &Path,
+    ld: f64,
+    clearance_m: f64,
+    curves: &[Curve],
+) -> Result<Vec<PathBuf>, String> {
+    let stem = format!("ld{ld:.1}");
+    let paths = [
+        dir.join(format!("{stem}_orbit.png")),
+        dir.join(format!("{stem}_h_min.png")),
+        dir.join(format!("{stem}_F_x.png")),
+        dir.join(format!("{stem}_F_y.png")),
+    ];
+    orbit(
+        &paths[0],
+        &format!("Pin orbit, L/D = {ld}"),
+        clearance_m,
+        curves,
+    )?;
+    against_crank_angle(
+        &paths[1],
+        &format!("Minimum oil film thickness, L/D = {ld}"),
+        "h_min [um]",
+        curves,
+        &|p| p.h_min_m * 1e6,
+    )?;
+    against_crank_angle(
+        &paths[2],
+        &format!("Film force in X, L/D = {ld}"),
+        "F_x [N]",
+        curves,
+        &|p| p.force_n.x,
+    )?;
+    against_crank_angle(
+        &paths[3],
+        &format!("Film force in Y, L/D = {ld}"),
+        "F_y [N]",
+        curves,
+        &|p| p.force_n.y,
+    )?;
+    Ok(paths.to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn writes_four_png_figures() {
+        let samples: Vec<CommunicationPoint> = (0..720)
+            .map(|i| {
+                let q = (i as f64).to_radians();
+                CommunicationPoint {
+                    t_s: q / 250.0,
+                    q_rad: q,
+                    q_dot_rad_s: 250.0,
+                    e_m: Vector2::new(15e-6 * q.cos(), 5e-6 * q.sin()),
+                    v_m_s: Vector2::zeros(),
+                    omega_rad_s: 0.0,
+                    force_n: Vector2::new(100.0 * q.sin(), 10.0 * q.cos()),
+                    eps: 0.5,
+                    h_min_m: 10e-6,
+                }
+            })
+            .collect();
+        let dir = std::env::temp_dir().join(format!("lubejoint-plots-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let curves = [Curve {
+            label: "test",
+            samples: &samples,
+        }];
+        let paths = figures_for_ratio(&dir, 0.2, 20e-6, &curves).unwrap();
+        for path in paths {
+            let bytes = std::fs::read(&path).unwrap();
+            // A PNG starts with its 8-byte signature.
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+        }
+        if std::env::var_os("KEEP_PLOTS").is_none() {
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
+    }
+}
