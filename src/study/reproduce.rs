@@ -1,0 +1,268 @@
+//! `reproduce`: the paper's study end to end through the FMUs — every model at every L/D,
+//! the global errors of Tables 3–8, the run times of Table 9, the figures and a report.
+
+use std::collections::BTreeMap;
+use std::f64::consts::TAU;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use super::{errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
+use crate::master::{CommunicationPoint, Coupling, MasterError};
+use crate::physics::BearingGeometry;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct StudyOptions {
+    pub out_dir: PathBuf,
+    pub ratios: Vec<f64>,
+    pub models: Vec<ModelChoice>,
+    /// A template for every case (FMU paths, revolutions, sampling, tolerances).
+    pub template: Case,
+}
+
+/// One finished run of the study.
+struct Run {
+    ld: f64,
+    label: String,
+    model: ModelChoice,
+    coupling: &'static str,
+    result: CaseResult,
+}
+
+/// The 5th revolution (the paper compares after 4): crank angle in [8π, 10π].
+fn compared_window(case: &Case) -> (f64, f64) {
+    let last = case.revolutions.floor().max(1.0);
+    (TAU * (last - 1.0), TAU * last)
+}
+
+fn window(samples: &[CommunicationPoint], (from, to): (f64, f64)) -> Vec<CommunicationPoint> {
+    samples
+        .iter()
+        .filter(|p| p.q_rad >= from - 1e-9 && p.q_rad <= to + 1e-9)
+        .copied()
+        .collect()
+}
+
+/// Runs the study and writes `results/`: CSV tables, figures and REPORT.md.
+pub fn reproduce(
+    options: &StudyOptions,
+    on_case: &mut dyn FnMut(&str),
+    progress: &mut dyn FnMut(f64),
+) -> Result<PathBuf, MasterError> {
+    let out = &options.out_dir;
+    std::fs::create_dir_all(out).map_err(|source| MasterError::Output {
+        path: out.clone(),
+        source,
+    })?;
+    let mut runs: Vec<Run> = Vec::new();
+    for &ld in &options.ratios {
+        for &model in &options.models {
+            let mut case = options.template.clone();
+            case.model = model;
+            case.length_to_diameter = ld;
+            on_case(&format!("{} at L/D = {ld}", model.name()));
+            let result = run_case(&case, progress)?;
+            runs.push(Run {
+                ld,
+                label: model.name().to_string(),
+                model,
+                coupling: coupling_name(&case.coupling),
+                result,
+            });
+        }
+        // Table 8: the Dynamic model against the FVM solution of the short-bearing equation.
+        if (ld - 0.2).abs() < 1e-9 && options.models.contains(&ModelChoice::Dynamic) {
+            let mut case = options.template.clone();
+            case.model = ModelChoice::Finite;
+            case.length_to_diameter = ld;
+            case.finite.circumferential_flow = false;
+            on_case(&format!("short-bearing FVM at L/D = {ld}"));
+            let result = run_case(&case, progress)?;
+            runs.push(Run {
+                ld,
+                label: "finite (short-bearing equation)".into(),
+                model: ModelChoice::Finite,
+                coupling: coupling_name(&case.coupling),
+                result,
+            });
+        }
+    }
+    let window = compared_window(&options.template);
+    let report = write_outputs(out, options, &runs, window)?;
+    Ok(report)
+}
+
+fn coupling_name(coupling: &CaseCoupling) -> &'static str {
+    match coupling {
+        CaseCoupling::Fmi(Coupling::ZeroOrderHold { .. }) => "zoh",
+        CaseCoupling::Fmi(Coupling::Linearized { .. }) => "linearized",
+        CaseCoupling::Monolithic => "monolithic",
+    }
+}
+
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> MasterError + '_ {
+    move |source| MasterError::Output {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn write_outputs(
+    out: &Path,
+    options: &StudyOptions,
+    runs: &[Run],
+    window: (f64, f64),
+) -> Result<PathBuf, MasterError> {
+    let mut errors_csv = String::from("ld,model,eps_x,eps_y,F_x,F_y\n");
+    let mut timings_csv = String::from("ld,model,coupling,wall_s,steps,force_evaluations\n");
+    let mut report = String::new();
+    writeln!(report, "# Reproduction of Daniel, Machado & Cavalca (2016)\n").unwrap();
+    writeln!(report, "{}", settings_text(options, window)).unwrap();
+
+    let by_ratio: BTreeMap<String, Vec<&Run>> = runs.iter().fold(BTreeMap::new(), |mut m, r| {
+        m.entry(format!("{:.1}", r.ld)).or_default().push(r);
+        m
+    });
+    writeln!(report, "## Global errors (Eq. 26) against the Finite model, %\n").unwrap();
+    for (key, ratio_runs) in &by_ratio {
+        let ld = ratio_runs[0].ld;
+        let reference = ratio_runs
+            .iter()
+            .find(|r| r.model == ModelChoice::Finite && r.label == "finite");
+        writeln!(report, "### L/D = {key}\n").unwrap();
+        writeln!(report, "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |").unwrap();
+        writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
+        for run in ratio_runs.iter().filter(|r| r.label != "finite") {
+            let ours = reference.and_then(|reference| {
+                errors::global_errors_percent(
+                    &run.result.samples,
+                    &reference.result.samples,
+                    window.0,
+                    window.1,
+                )
+            });
+            let (paper_row, ours_row) = if run.model == ModelChoice::Finite {
+                // The short-bearing FVM run is Table 8's reference for the Dynamic model.
+                continue;
+            } else {
+                (paper::global_error_percent(run.model, ld), ours)
+            };
+            if let Some(e) = ours_row {
+                writeln!(errors_csv, "{ld},{},{:.3},{:.3},{:.3},{:.3}", run.label, e[0], e[1], e[2], e[3]).unwrap();
+            }
+            writeln!(report, "| {} | {} | {} |", run.label, cells(ours_row), cells(paper_row)).unwrap();
+        }
+        writeln!(report).unwrap();
+        if let Some(short) = ratio_runs.iter().find(|r| r.label.starts_with("finite (short")) {
+            if let Some(dynamic) = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic) {
+                let e = errors::global_errors_percent(
+                    &dynamic.result.samples,
+                    &short.result.samples,
+                    window.0,
+                    window.1,
+                );
+                writeln!(report, "Table 8 (Dynamic against the FVM solution of the short-bearing equation, L/D = {key}):\n").unwrap();
+                writeln!(report, "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |").unwrap();
+                writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
+                writeln!(report, "| dynamic | {} | {} |\n", cells(e), cells(Some(paper::SHORT_BEARING_ERROR_PERCENT))).unwrap();
+            }
+        }
+    }
+
+    writeln!(report, "## Run time (Table 9)\n").unwrap();
+    writeln!(report, "| L/D | model | coupling | wall [s] | ratio to dynamic | paper [s] | paper ratio | steps | force evaluations |").unwrap();
+    writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    for ratio_runs in by_ratio.values() {
+        let dynamic = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic);
+        for run in ratio_runs {
+            let r = &run.result;
+            writeln!(timings_csv, "{},{},{},{:.4},{},{}", run.ld, run.label, run.coupling, r.wall_s, r.steps, r.force_evaluations).unwrap();
+            let ratio = dynamic.map(|d| r.wall_s / d.result.wall_s);
+            let paper_time = (run.label == run.model.name()).then(|| paper::run_time_s(run.model, run.ld)).flatten();
+            let paper_ratio = paper_time.zip(paper::run_time_s(ModelChoice::Dynamic, run.ld)).map(|(a, b)| a / b);
+            writeln!(
+                report,
+                "| {} | {} | {} | {:.3} | {} | {} | {} | {} | {} |",
+                run.ld, run.label, run.coupling, r.wall_s, opt(ratio, 1), opt(paper_time, 1), opt(paper_ratio, 1), r.steps, r.force_evaluations
+            )
+            .unwrap();
+        }
+    }
+    writeln!(report).unwrap();
+
+    writeln!(report, "## Figures (5th revolution)\n").unwrap();
+    for (key, ratio_runs) in &by_ratio {
+        let windows: Vec<(String, Vec<CommunicationPoint>)> = ratio_runs
+            .iter()
+            .map(|r| (r.label.clone(), window_of(&r.result.samples, window)))
+            .collect();
+        let curves: Vec<plots::Curve> = windows
+            .iter()
+            .map(|(label, samples)| plots::Curve { label, samples })
+            .collect();
+        let clearance = BearingGeometry::paper(ratio_runs[0].ld).clearance_m;
+        let paths = plots::figures_for_ratio(out, ratio_runs[0].ld, clearance, &curves)
+            .map_err(MasterError::Protocol)?;
+        writeln!(report, "### L/D = {key}\n").unwrap();
+        for path in paths {
+            let name = path.file_name().unwrap().to_string_lossy();
+            writeln!(report, "![{name}]({name})").unwrap();
+        }
+        writeln!(report).unwrap();
+    }
+
+    let write = |name: &str, text: &str| -> Result<(), MasterError> {
+        let path = out.join(name);
+        std::fs::write(&path, text).map_err(io_error(&path))
+    };
+    write("global_errors.csv", &errors_csv)?;
+    write("timings.csv", &timings_csv)?;
+    write("REPORT.md", &report)?;
+    Ok(out.join("REPORT.md"))
+}
+
+fn window_of(samples: &[CommunicationPoint], w: (f64, f64)) -> Vec<CommunicationPoint> {
+    window(samples, w)
+}
+
+fn cells(values: Option<[f64; 4]>) -> String {
+    match values {
+        Some(v) => format!("{:.1} | {:.1} | {:.1} | {:.1}", v[0], v[1], v[2], v[3]),
+        None => "– | – | – | –".into(),
+    }
+}
+
+fn opt(value: Option<f64>, digits: usize) -> String {
+    value.map_or("–".into(), |v| format!("{v:.digits$}"))
+}
+
+fn settings_text(options: &StudyOptions, window: (f64, f64)) -> String {
+    let case = &options.template;
+    let machine = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!(
+        "Settings: paper's mechanism (Table 1) and bearing (Table 2); free crank from 250 rad/s at \
+top dead centre, gravity along +X; {} revolutions, compared over crank angle [{:.2}, {:.2}] rad \
+(the 5th revolution) at {} samples per revolution; coupling `{}`; mechanism rtol {:e}; Dynamic \
+quadrature {:?}; Finite mesh {}×{} cells, cavitation {:?}. Reference for Eq. 26: our Finite \
+model (FVM with p ≥ 0 complementarity).\n\nMachine: {} ({} cores available to the process).\n",
+        case.revolutions,
+        window.0,
+        window.1,
+        case.points_per_revolution,
+        coupling_name(&case.coupling),
+        case.integrator_rtol,
+        case.quadrature,
+        case.finite.n_theta,
+        case.finite.n_z,
+        case.finite.cavitation,
+        machine,
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+    )
+}
