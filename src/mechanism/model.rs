@@ -303,8 +303,8 @@ impl SliderCrank {
         da_dy[3] = a_dot * tan_a / u;
         da_dy[5] = 1.0 / u;
         let mut df_dy = Matrix2x6::<f64>::zeros();
-        for j in 0..STATES {
-            df_dy.set_column(j, &(force_per_omega * da_dy[j]));
+        for (j, da) in da_dy.iter().enumerate() {
+            df_dy.set_column(j, &(force_per_omega * *da));
         }
         for i in 0..2 {
             for j in 0..2 {
