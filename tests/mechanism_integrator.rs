@@ -21,7 +21,11 @@ impl OdeSystem<1, 1> for Riccati {
         &mut self,
         y: &SVector<f64, 1>,
     ) -> Result<(Rates<1, 1>, SMatrix<f64, 1, 1>), ()> {
-        let j = if self.exact_jacobian { -2.0 * y[0] } else { 0.0 };
+        let j = if self.exact_jacobian {
+            -2.0 * y[0]
+        } else {
+            0.0
+        };
         Ok((self.rates(y)?, SMatrix::<f64, 1, 1>::new(j)))
     }
 }
@@ -49,7 +53,10 @@ fn riccati_errors(exact_jacobian: bool, h: f64) -> (f64, f64) {
     solver.advance(&mut system, 2.0, None).unwrap();
     assert_eq!(solver.t, 2.0, "must stop exactly at the end time");
     assert_eq!(solver.stats.rejected, 0);
-    ((solver.y[0] - 1.0 / 3.0).abs(), (solver.z[0] - 3f64.ln()).abs())
+    (
+        (solver.y[0] - 1.0 / 3.0).abs(),
+        (solver.z[0] - 3f64.ln()).abs(),
+    )
 }
 
 fn observed_orders(errors: &[(f64, f64)]) -> Vec<(f64, f64)> {

@@ -120,19 +120,19 @@ impl Parameters {
                 });
             }
         }
+        if self.rod_length_m <= self.crank_length_m {
+            return Err(InvalidParameter {
+                name: "l",
+                value: self.rod_length_m,
+                reason: "must be longer than the crank r",
+            });
+        }
         let a = self.rod_com_distance_m;
         if !a.is_finite() || a < 0.0 || a > self.rod_length_m {
             return Err(InvalidParameter {
                 name: "a",
                 value: a,
                 reason: "must be finite and within the rod, 0 <= a <= l",
-            });
-        }
-        if self.rod_length_m <= self.crank_length_m {
-            return Err(InvalidParameter {
-                name: "l",
-                value: self.rod_length_m,
-                reason: "must be longer than the crank r",
             });
         }
         if !self.gravity_m_s2.is_finite() || self.gravity_m_s2 < 0.0 {

@@ -67,7 +67,10 @@ impl StiffFilm {
         }
     }
 
-    fn parts(&mut self, k: &Kinematics) -> Result<(Vector2<f64>, f64, FilmCoefficients), FilmError> {
+    fn parts(
+        &mut self,
+        k: &Kinematics,
+    ) -> Result<(Vector2<f64>, f64, FilmCoefficients), FilmError> {
         self.evaluations += 1;
         let eps = k.validate(&self.geometry)?;
         let c2 = self.geometry.clearance_m.powi(2);
