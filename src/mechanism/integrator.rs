@@ -9,7 +9,7 @@ use super::rosenbrock::{
     Flow, IntegrationError, OdeSystem, Rates, Rosenbrock, Segment, StepControl, StepStats,
 };
 use crate::physics::Kinematics;
-use nalgebra::{SMatrix, Vector2, Vector6};
+use nalgebra::{SMatrix, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// Integration tolerances and limits.
@@ -103,40 +103,41 @@ pub(crate) struct MechanismOde<'a, J: JointForce> {
     pub force: &'a mut J,
 }
 
-impl<J: JointForce> MechanismOde<'_, J> {
-    fn rates_for(&self, y: &State, force: &Vector2<f64>) -> Result<Rates<6, 2>, EvalError> {
-        let (dy, power, _) = self.model.derivative(y, force)?;
-        Ok(Rates {
-            dy,
-            dz: power.into(),
-        })
-    }
-}
-
 impl<J: JointForce> OdeSystem<STATES, QUADRATURES> for MechanismOde<'_, J> {
     type Error = EvalError;
 
     fn rates(&mut self, y: &State) -> Result<Rates<STATES, QUADRATURES>, EvalError> {
-        let kinematics = self.model.kinematics(y)?;
+        let (c, kinematics) = self.model.prepare(y)?;
         let force = self.force.force(&kinematics)?;
-        self.rates_for(y, &force)
+        let (dy, power, _) = self.model.derivative_prepared(y, &c, &force)?;
+        Ok(Rates {
+            dy,
+            dz: power.into(),
+        })
     }
 
     fn rates_and_jacobian(
         &mut self,
         y: &State,
     ) -> Result<(Rates<STATES, QUADRATURES>, SMatrix<f64, STATES, STATES>), EvalError> {
-        let kinematics = self.model.kinematics(y)?;
+        let (c, kinematics) = self.model.prepare(y)?;
         let (force, k) = self.force.force_and_coefficients(&kinematics)?;
-        let rates = self.rates_for(y, &force)?;
-        let jac = self.model.jacobian(
+        let (dy, power, _) = self.model.derivative_prepared(y, &c, &force)?;
+        let jac = self.model.jacobian_prepared(
             y,
+            &c,
             &force,
             &k.stiffness_n_m,
             &k.damping_n_s_m,
             &k.force_per_omega_n_s,
         )?;
-        Ok((rates, jac))
+        Ok((
+            Rates {
+                dy,
+                dz: power.into(),
+            },
+            jac,
+        ))
     }
 }
 

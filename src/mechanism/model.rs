@@ -47,7 +47,7 @@ pub struct Motion {
 
 /// Trigonometry of one configuration, shared by the derivative and its Jacobian.
 #[derive(Debug, Clone, Copy)]
-struct Configuration {
+pub(crate) struct Configuration {
     sq: f64,
     cq: f64,
     sa: f64,
@@ -136,9 +136,16 @@ impl SliderCrank {
 
     /// What the film sees at `y`: e, v and omega = Ȧ (the slider does not rotate).
     pub fn kinematics(&self, y: &State) -> Result<Kinematics, EvalError> {
+        Ok(self.prepare(y)?.1)
+    }
+
+    /// The configuration (shared with [`Self::derivative_prepared`] and
+    /// [`Self::jacobian_prepared`] so one evaluation computes the trigonometry once) and
+    /// the film kinematics.
+    pub(crate) fn prepare(&self, y: &State) -> Result<(Configuration, Kinematics), EvalError> {
         let c = self.configuration(y)?;
         let omega = self.rod_rate(&c, self.crank_speed(y), y[5]);
-        Ok(Kinematics::new([y[2], y[3]], [y[4], y[5]], omega))
+        Ok((c, Kinematics::new([y[2], y[3]], [y[4], y[5]], omega)))
     }
 
     /// Kinetic plus gravitational potential energy [J] (potential zero at the pivot).
@@ -236,7 +243,17 @@ impl SliderCrank {
         force: &Vector2<f64>,
     ) -> Result<(State, [f64; 2], f64), EvalError> {
         let c = self.configuration(y)?;
-        let out = self.derivative_at(y, &c, force);
+        self.derivative_prepared(y, &c, force)
+    }
+
+    /// [`Self::derivative`] with the configuration of `y` from [`Self::prepare`].
+    pub(crate) fn derivative_prepared(
+        &self,
+        y: &State,
+        c: &Configuration,
+        force: &Vector2<f64>,
+    ) -> Result<(State, [f64; 2], f64), EvalError> {
+        let out = self.derivative_at(y, c, force);
         if out.0.iter().chain(out.1.iter()).all(|v| v.is_finite()) {
             Ok(out)
         } else {
@@ -256,8 +273,22 @@ impl SliderCrank {
         damping: &nalgebra::Matrix2<f64>,
         force_per_omega: &Vector2<f64>,
     ) -> Result<SMatrix<f64, STATES, STATES>, EvalError> {
-        let (r, l) = (self.params.crank_length_m, self.params.rod_length_m);
         let c = self.configuration(y)?;
+        self.jacobian_prepared(y, &c, force, stiffness, damping, force_per_omega)
+    }
+
+    /// [`Self::jacobian`] with the configuration of `y` from [`Self::prepare`].
+    pub(crate) fn jacobian_prepared(
+        &self,
+        y: &State,
+        c: &Configuration,
+        force: &Vector2<f64>,
+        stiffness: &nalgebra::Matrix2<f64>,
+        damping: &nalgebra::Matrix2<f64>,
+        force_per_omega: &Vector2<f64>,
+    ) -> Result<SMatrix<f64, STATES, STATES>, EvalError> {
+        let (r, l) = (self.params.crank_length_m, self.params.rod_length_m);
+        let c = *c;
         let (f_base, _, _) = self.derivative_at(y, &c, force);
         let mut jac = SMatrix::<f64, STATES, STATES>::zeros();
         let q_dot = self.crank_speed(y);
@@ -277,7 +308,22 @@ impl SliderCrank {
             let delta = root_eps * y[j].abs().max(scale);
             let mut yp = *y;
             yp[j] += delta;
-            let cp = self.configuration(&yp)?;
+            let cp = if j == 0 {
+                self.configuration(&yp)?
+            } else if j == 3 {
+                // Only sin A moves with e_y; sin q, cos q stay.
+                let sa = (yp[3] - r * c.sq) / l;
+                if sa.abs() >= 1.0 {
+                    return Err(EvalError::Configuration { sin_rod_angle: sa });
+                }
+                Configuration {
+                    sa,
+                    ca: (1.0 - sa * sa).sqrt(),
+                    ..c
+                }
+            } else {
+                c
+            };
             let (fp, _, _) = self.derivative_at(&yp, &cp, force);
             jac.set_column(j, &((fp - f_base) / delta));
         }
