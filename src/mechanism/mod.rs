@@ -8,6 +8,7 @@
 //! * [`simulate`]: the monolithic run (mechanism and film in one ODE), sampled by crank
 //!   angle or time.
 
+mod dense;
 mod error;
 mod integrator;
 mod joint;
