@@ -7,8 +7,9 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use lubejoint::master::{write_csv, Coupling};
+use lubejoint::mechanism::{CrankDrive, GravityDirection};
 use lubejoint::physics::{Cavitation, Quadrature};
-use lubejoint::study::{self, Case, CaseCoupling, Drive, Gravity, ModelChoice};
+use lubejoint::study::{self, Case, CaseCoupling, ModelChoice};
 
 #[derive(Parser)]
 #[command(
@@ -121,7 +122,7 @@ struct RunArgs {
     #[arg(long, default_value_t = 1e-3)]
     coupling_rtol: f64,
     /// Relative tolerance of the mechanism's integrator
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-8)]
     rtol: f64,
     /// Crank drive
     #[arg(long, value_enum, default_value = "free")]
@@ -216,15 +217,18 @@ impl RunArgs {
             CouplingArg::Monolithic => CaseCoupling::Monolithic,
         };
         case.integrator_rtol = self.rtol;
-        case.drive = match self.drive {
-            DriveArg::Free => Drive::Free,
-            DriveArg::ConstantSpeed => Drive::ConstantSpeed,
+        case.mechanism.drive = match self.drive {
+            DriveArg::Free => CrankDrive::Free {
+                initial_speed_rad_s: self.crank_speed,
+            },
+            DriveArg::ConstantSpeed => CrankDrive::ConstantSpeed {
+                speed_rad_s: self.crank_speed,
+            },
         };
-        case.crank_speed_rad_s = self.crank_speed;
-        case.gravity = match self.gravity {
-            GravityArg::AlongX => Gravity::AlongX,
-            GravityArg::MinusY => Gravity::MinusY,
-            GravityArg::Off => Gravity::Off,
+        case.mechanism.gravity_direction = match self.gravity {
+            GravityArg::AlongX => GravityDirection::AlongX,
+            GravityArg::MinusY => GravityDirection::MinusY,
+            GravityArg::Off => GravityDirection::Off,
         };
         case.points_per_revolution = self.points_per_rev;
         case.bearing_fmu = self.bearing_fmu.clone();

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use crate::master::{self, CoSimulationSetup, Coupling, Parameter};
+use crate::mechanism::{CrankDrive, GravityDirection, Parameters};
 use crate::physics::{Cavitation, FilmSpec, FiniteOptions, Quadrature};
 
 /// Which film model, as the CLI and the FMU's `model` enumeration name them.
@@ -33,24 +34,6 @@ impl ModelChoice {
     }
 }
 
-/// How the crank is driven.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Drive {
-    /// τ = 0, the crank starts at `crank_speed_rad_s` and runs free (the paper).
-    Free,
-    /// The crank turns at `crank_speed_rad_s` whatever the load.
-    ConstantSpeed,
-}
-
-/// Direction of gravity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Gravity {
-    /// Along +X, the slider axis (the paper's Eq. 25).
-    AlongX,
-    MinusY,
-    Off,
-}
-
 /// How the two models are coupled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CaseCoupling {
@@ -70,9 +53,8 @@ pub struct Case {
     pub coupling: CaseCoupling,
     /// Relative tolerance of the mechanism's integrator.
     pub integrator_rtol: f64,
-    pub drive: Drive,
-    pub crank_speed_rad_s: f64,
-    pub gravity: Gravity,
+    /// The mechanism (paper's Table 1 by default), its gravity and crank drive.
+    pub mechanism: Parameters,
     pub points_per_revolution: usize,
     pub bearing_fmu: PathBuf,
     pub crank_fmu: PathBuf,
@@ -88,10 +70,8 @@ impl Case {
             finite: FiniteOptions::default(),
             revolutions: 5.0,
             coupling: CaseCoupling::Fmi(Coupling::linearized_default()),
-            integrator_rtol: 1e-6,
-            drive: Drive::Free,
-            crank_speed_rad_s: 250.0,
-            gravity: Gravity::AlongX,
+            integrator_rtol: 1e-8,
+            mechanism: Parameters::default(),
             points_per_revolution: 360,
             bearing_fmu: PathBuf::from("fmu-build/JournalBearing.fmu"),
             crank_fmu: PathBuf::from("fmu-build/SliderCrank.fmu"),
@@ -112,7 +92,7 @@ impl Case {
 
     /// Simulated time for the requested revolutions at the nominal crank speed [s].
     pub fn end_time_s(&self) -> f64 {
-        self.revolutions * std::f64::consts::TAU / self.crank_speed_rad_s
+        self.revolutions * std::f64::consts::TAU / self.mechanism.drive.initial_speed_rad_s()
     }
 
     /// The master's setup: FMU paths and parameters set by name (DESIGN.md section 4).
@@ -146,26 +126,33 @@ impl Case {
             ),
             ("cavitation".to_string(), Parameter::Integer(cavitation)),
         ];
-        let drive = match self.drive {
-            Drive::Free => 1,
-            Drive::ConstantSpeed => 2,
+        let m = &self.mechanism;
+        let (drive, speed) = match m.drive {
+            CrankDrive::Free {
+                initial_speed_rad_s,
+            } => (1, initial_speed_rad_s),
+            CrankDrive::ConstantSpeed { speed_rad_s } => (2, speed_rad_s),
         };
-        let gravity = match self.gravity {
-            Gravity::AlongX => 1,
-            Gravity::MinusY => 2,
-            Gravity::Off => 3,
+        let gravity = match m.gravity_direction {
+            GravityDirection::AlongX => 1,
+            GravityDirection::MinusY => 2,
+            GravityDirection::Off => 3,
         };
+        let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
         let crank = vec![
-            ("drive".to_string(), Parameter::Integer(drive)),
+            real("crank_length", m.crank_length_m),
+            real("rod_length", m.rod_length_m),
+            real("rod_com", m.rod_com_distance_m),
+            real("crank_inertia", m.crank_inertia_kg_m2),
+            real("rod_inertia", m.rod_inertia_kg_m2),
+            real("crank_mass", m.crank_mass_kg),
+            real("rod_mass", m.rod_mass_kg),
+            real("slider_mass", m.slider_mass_kg),
+            real("g", m.gravity_m_s2),
             ("gravity_direction".to_string(), Parameter::Integer(gravity)),
-            (
-                "crank_speed_0".to_string(),
-                Parameter::Real(self.crank_speed_rad_s),
-            ),
-            (
-                "tolerance".to_string(),
-                Parameter::Real(self.integrator_rtol),
-            ),
+            ("drive".to_string(), Parameter::Integer(drive)),
+            real("crank_speed_0", speed),
+            real("tolerance", self.integrator_rtol),
         ];
         CoSimulationSetup {
             bearing_fmu: self.bearing_fmu.clone(),

@@ -5,7 +5,7 @@ pub mod errors;
 pub mod paper;
 pub mod plots;
 
-pub use case::{Case, CaseCoupling, CaseResult, Drive, Gravity, ModelChoice};
+pub use case::{Case, CaseCoupling, CaseResult, ModelChoice};
 
 use std::time::Instant;
 
@@ -30,14 +30,51 @@ pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult
 
 mod monolithic {
     use super::*;
+    use crate::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
+    use crate::physics::{BearingGeometry, Film};
+    use nalgebra::Vector2;
 
+    /// The same case as one ODE with the film model inside (no FMI): the coupling reference.
     pub fn run(
-        _case: &Case,
-        _progress: &mut dyn FnMut(f64),
-        _start: Instant,
+        case: &Case,
+        progress: &mut dyn FnMut(f64),
+        start: Instant,
     ) -> Result<CaseResult, MasterError> {
-        Err(MasterError::Protocol(
-            "monolithic runs are not wired yet".into(),
-        ))
+        let geometry = BearingGeometry::paper(case.length_to_diameter);
+        let invalid = |e: &dyn std::fmt::Display| MasterError::Protocol(e.to_string());
+        let mut film = Film::new(geometry, &case.film_spec()).map_err(|e| invalid(&e))?;
+        let options = SimulationOptions {
+            end: End::Revolutions {
+                count: case.revolutions,
+            },
+            sampling: Sampling::CrankAngle {
+                points_per_revolution: case.points_per_revolution,
+            },
+            tolerances: Tolerances {
+                rtol: case.integrator_rtol,
+                ..Tolerances::default()
+            },
+        };
+        let series = simulate(&mut film, &case.mechanism, &options).map_err(|e| invalid(&e))?;
+        progress(case.end_time_s());
+        let samples = (0..series.len())
+            .map(|i| master::CommunicationPoint {
+                t_s: series.t_s[i],
+                q_rad: series.q_rad[i],
+                q_dot_rad_s: series.q_dot_rad_s[i],
+                e_m: Vector2::new(series.e_x_m[i], series.e_y_m[i]),
+                v_m_s: Vector2::new(series.v_x_m_s[i], series.v_y_m_s[i]),
+                omega_rad_s: series.rod_angle_dot_rad_s[i],
+                force_n: Vector2::new(series.f_x_n[i], series.f_y_n[i]),
+                eps: series.eps[i],
+                h_min_m: series.h_min_m[i],
+            })
+            .collect();
+        Ok(CaseResult {
+            samples,
+            steps: series.stats.accepted_steps as usize,
+            force_evaluations: series.stats.force_evaluations as usize,
+            wall_s: start.elapsed().as_secs_f64(),
+        })
     }
 }
