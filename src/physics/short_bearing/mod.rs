@@ -1,59 +1,69 @@
-//! PLACEHOLDER (replaced by the short-bearing work): Sommerfeld, Gümbel and Dynamic models.
+//! Short-bearing (Ocvirk) film models: Sommerfeld, Gümbel and the paper's Dynamic model
+//! (DESIGN.md section 2).
+//!
+//! All three integrate the same short-bearing pressure
+//! `p(θ, z) = G(θ)(z² − L²/4)/(2h³)` and differ only in where they keep it:
+//! the full circle (Sommerfeld), the fixed half ψ ∈ [0, π] (Gümbel), or the half circle where
+//! `G < 0`, i.e. where the pressure is really positive (Dynamic).
+//!
+//! Layout: [`kinematics`] (line-of-centres basis, Cartesian so that e = 0 is harmless),
+//! [`integrals`] (the J integrals: closed forms and the paper's rectangle rule),
+//! [`sommerfeld`], [`gumbel`], [`dynamic`] (the models), [`outputs`] (p_max, θ1/θ2, torque,
+//! power) and [`linearize`] (K and C by forward-mode automatic differentiation).
+//!
+//! The force code of each model is generic over a [`Scalar`] (f64 or a `num_dual` dual number)
+//! so that the very same expressions give F and its exact derivatives.
 
-use super::{
-    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics, Quadrature,
-};
-use serde::{Deserialize, Serialize};
+mod dynamic;
+mod gumbel;
+mod integrals;
+mod kinematics;
+mod linearize;
+mod outputs;
+mod sommerfeld;
 
-macro_rules! placeholder {
-    ($name:ident) => {
-        #[derive(Debug, Clone, Serialize, Deserialize)]
-        pub struct $name {
-            geometry: BearingGeometry,
+pub use dynamic::Dynamic;
+pub use gumbel::Gumbel;
+pub use sommerfeld::Sommerfeld;
+
+use num_dual::DualNum;
+
+/// The scalar the force code is written for: f64 for evaluation, a dual number for K and C.
+pub(crate) trait Scalar: DualNum<Primitive = f64> + Copy {}
+impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
+
+use crate::physics::{FilmCoefficients, FilmError, FilmOutput};
+
+/// Finite inputs can still overflow (|v| near f64::MAX): report that instead of an Inf.
+fn checked(output: FilmOutput) -> Result<FilmOutput, FilmError> {
+    let values = [
+        ("F_x", output.force_n.x),
+        ("F_y", output.force_n.y),
+        ("p_max", output.p_max_pa),
+        ("friction_torque", output.friction_torque_n_m),
+        ("power_loss", output.power_loss_w),
+    ];
+    for (name, value) in values {
+        if !value.is_finite() {
+            return Err(FilmError::NonFiniteInput { name, value });
         }
-        impl FilmModel for $name {
-            fn geometry(&self) -> &BearingGeometry {
-                &self.geometry
-            }
-            fn evaluate(&mut self, _: &Kinematics) -> Result<FilmOutput, FilmError> {
-                Err(FilmError::NotConverged {
-                    solver: "placeholder",
-                    iterations: 0,
-                    residual: f64::NAN,
-                })
-            }
-            fn evaluate_linearized(
-                &mut self,
-                _: &Kinematics,
-            ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-                Err(FilmError::NotConverged {
-                    solver: "placeholder",
-                    iterations: 0,
-                    residual: f64::NAN,
-                })
-            }
-        }
-    };
+    }
+    Ok(output)
 }
-placeholder!(Sommerfeld);
-placeholder!(Gumbel);
-placeholder!(Dynamic);
 
-impl Sommerfeld {
-    pub fn new(geometry: BearingGeometry) -> Result<Self, FilmError> {
-        geometry.validate()?;
-        Ok(Self { geometry })
+fn checked_coefficients(k: FilmCoefficients) -> Result<FilmCoefficients, FilmError> {
+    let all = k
+        .stiffness_n_m
+        .iter()
+        .chain(k.damping_n_s_m.iter())
+        .chain(k.force_per_omega_n_s.iter());
+    for &value in all {
+        if !value.is_finite() {
+            return Err(FilmError::NonFiniteInput {
+                name: "K/C (overflow)",
+                value,
+            });
+        }
     }
-}
-impl Gumbel {
-    pub fn new(geometry: BearingGeometry) -> Result<Self, FilmError> {
-        geometry.validate()?;
-        Ok(Self { geometry })
-    }
-}
-impl Dynamic {
-    pub fn new(geometry: BearingGeometry, _quadrature: Quadrature) -> Result<Self, FilmError> {
-        geometry.validate()?;
-        Ok(Self { geometry })
-    }
+    Ok(k)
 }

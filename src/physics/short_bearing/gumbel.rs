@@ -1,0 +1,79 @@
+//! Gümbel: the short-bearing pressure kept over the fixed half ψ ∈ [0, π] from the maximum to
+//! the minimum film, whatever its sign (DESIGN.md section 2, model 2; paper Eqs. 10–11).
+
+use super::integrals::JIntegrals;
+use super::kinematics::{force_scale, sqrt_one_minus_sq, Frame};
+use super::linearize::{coefficients, GenericForce};
+use super::outputs::{assemble, gumbel_zone};
+use super::Scalar;
+use crate::physics::{
+    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics,
+};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Half-Sommerfeld (Gümbel) short bearing. θ1 = max film (ψ = 0), θ2 = min film (ψ = π);
+/// p_max is the largest positive pressure inside that zone (0 if there is none).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Gumbel {
+    geometry: BearingGeometry,
+}
+
+impl Gumbel {
+    pub fn new(geometry: BearingGeometry) -> Result<Self, FilmError> {
+        geometry.validate()?;
+        Ok(Self { geometry })
+    }
+}
+
+/// J over ψ ∈ [0, π]: J02 = π(1 + 2ε²)/(2s⁵), J11 = −2ε/s⁴, J20 = π/(2s³).
+pub(crate) fn fixed_half_integrals<T: Scalar>(eps: T) -> JIntegrals<T> {
+    let s = sqrt_one_minus_sq(eps);
+    let s2 = s * s;
+    let s4 = s2 * s2;
+    JIntegrals {
+        j02: (eps * eps * 2.0 + 1.0) * (0.5 * PI) / (s4 * s),
+        j11: -eps * 2.0 / s4,
+        j20: (s2 * s * 2.0).recip() * PI,
+    }
+}
+
+impl GenericForce for Gumbel {
+    const USES_LINE_OF_CENTRES: bool = true;
+
+    fn clearance_m(&self) -> f64 {
+        self.geometry.clearance_m
+    }
+
+    fn force<T: Scalar>(&self, e: [T; 2], v: [T; 2], omega: T) -> [T; 2] {
+        let frame = Frame::new(&self.geometry, e, v, omega);
+        let (f_r, f_t) =
+            fixed_half_integrals(frame.eps).forces(force_scale(&self.geometry), frame.a, frame.b);
+        frame.cartesian(f_r, f_t)
+    }
+}
+
+impl FilmModel for Gumbel {
+    fn geometry(&self) -> &BearingGeometry {
+        &self.geometry
+    }
+
+    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
+        kinematics.validate(&self.geometry)?;
+        let e = [kinematics.eccentricity_m.x, kinematics.eccentricity_m.y];
+        let v = [kinematics.velocity_m_s.x, kinematics.velocity_m_s.y];
+        let frame = Frame::new(&self.geometry, e, v, kinematics.omega_rad_s);
+        let force = self.force(e, v, kinematics.omega_rad_s);
+        let zone = gumbel_zone(&frame);
+        super::checked(assemble(&self.geometry, kinematics, &frame, force, &zone))
+    }
+
+    fn evaluate_linearized(
+        &mut self,
+        kinematics: &Kinematics,
+    ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
+        let output = self.evaluate(kinematics)?;
+        let k = super::checked_coefficients(coefficients(self, kinematics))?;
+        Ok((output, k))
+    }
+}

@@ -1,0 +1,224 @@
+//! The J integrals `J_ab(ψ1, ψ2) = ∫ sin^aψ cos^bψ / (1 + ε cosψ)³ dψ` over a half circle.
+//!
+//! Exact form: the Sommerfeld substitution 1 + ε cosψ = (1 − ε²)/(1 − ε cosγ), with
+//! sinγ = s sinψ/(1 + ε cosψ), cosγ = (cosψ + ε)/(1 + ε cosψ), s = √(1 − ε²), turns the
+//! integrands into trigonometric polynomials in γ:
+//!
+//! ```text
+//! J20 = (1/s³) ∫ sin²γ dγ               = [f1(2γ)/4] / s³
+//! J02 = (1/s⁵) ∫ (cosγ − ε)² dγ         = [δ²γ − 2δ f1(γ) + 4 S4(γ)] / s⁵,  δ = 1 − ε
+//! J11 = ∫ sinψ cosψ/(1 + ε cosψ)³ dψ    = [−cos²ψ / (2 (1 + ε cosψ)²)]
+//! ```
+//!
+//! with f1(x) = x − sin x and S4(x) = ∫₀ˣ sin⁴(g/2) dg. Written this way every antiderivative
+//! is finite at ε = 0 (no 1/ε), and each bracket is a sum of non-negative parts, so the thick-film
+//! half circle, whose γ range shrinks to ~4√((1−ε)/2), keeps its relative accuracy as ε → 1
+//! (the textbook form (½+ε²)γ + ½ sinγ cosγ − 2ε sinγ loses ~1/(1−ε)² there).
+//! The γ antiderivatives are continuous in γ; the limits are taken as principal values and the
+//! upper one is moved up by 2π when the interval wraps past ±π.
+
+use super::kinematics::sqrt_one_minus_sq;
+use super::Scalar;
+use std::f64::consts::{PI, TAU};
+
+/// The three J integrals over one interval.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct JIntegrals<T> {
+    pub j02: T,
+    pub j11: T,
+    pub j20: T,
+}
+
+impl<T: Scalar> JIntegrals<T> {
+    /// Line-of-centres force (F_r, F_t) = −k [a J02 + b J11, a J11 + b J20] (DESIGN.md §2).
+    pub fn forces(&self, k: f64, a: T, b: T) -> (T, T) {
+        (
+            -(a * self.j02 + b * self.j11) * k,
+            -(a * self.j11 + b * self.j20) * k,
+        )
+    }
+}
+
+/// Start (cos ψ1, sin ψ1) of the half circle where a cosψ + b sinψ < 0:
+/// ψ1 = atan2(b, a) + π/2, taken without trigonometry. With a = b = 0 there is no pressure;
+/// ψ1 = 0 (Gümbel's zone) is returned so that the derivatives there stay defined.
+pub(crate) fn positive_zone_start(a: f64, b: f64) -> (f64, f64) {
+    let r = a.hypot(b);
+    if r > 0.0 {
+        (-b / r, a / r)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
+/// Exact J over (ψ1, ψ1 + π), ψ1 given by its cosine and sine.
+///
+/// The limits are plain numbers: where this is used (the Dynamic model) the integrand vanishes
+/// at both limits, so their motion contributes nothing to the derivatives of the force.
+pub(crate) fn exact_half_circle<T: Scalar>(eps: T, cos_psi1: f64, sin_psi1: f64) -> JIntegrals<T> {
+    let s = sqrt_one_minus_sq(eps);
+    let delta = T::one() - eps;
+    let gamma1 = sommerfeld_angle(eps, s, cos_psi1, sin_psi1);
+    let mut gamma2 = sommerfeld_angle(eps, s, -cos_psi1, -sin_psi1);
+    // The map ψ → γ is increasing, and a half circle in ψ is shorter than 2π in γ.
+    if gamma2.re() <= gamma1.re() {
+        gamma2 += TAU;
+    }
+    let f02 = |g: T| delta * delta * g - delta * x_minus_sin(g) * 2.0 + sin4_half_integral(g) * 4.0;
+    let s2 = s * s;
+    let s3 = s2 * s;
+    let j11_anti = |c: f64| {
+        let d = eps * c + 1.0;
+        -(d * d).recip() * (0.5 * c * c)
+    };
+    JIntegrals {
+        j02: (f02(gamma2) - f02(gamma1)) / (s3 * s2),
+        j11: j11_anti(-cos_psi1) - j11_anti(cos_psi1),
+        j20: (x_minus_sin(gamma2 * 2.0) - x_minus_sin(gamma1 * 2.0)) / (s3 * 4.0),
+    }
+}
+
+/// The Sommerfeld angle γ(ψ) ∈ (−π, π] of the point (cos ψ, sin ψ).
+pub(crate) fn sommerfeld_angle<T: Scalar>(eps: T, s: T, cos_psi: f64, sin_psi: f64) -> T {
+    (s * sin_psi).atan2(eps + cos_psi)
+}
+
+/// Precomputed rotation of the rectangle rule (points ≥ 1).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(crate) struct RectangleRule {
+    pub points: usize,
+    /// Node spacing Δ = π/points and cos/sin of Δ and Δ/2.
+    pub step: f64,
+    pub cos_step: f64,
+    pub sin_step: f64,
+    pub cos_half: f64,
+    pub sin_half: f64,
+}
+
+impl RectangleRule {
+    pub fn new(points: usize) -> Self {
+        let step = PI / points as f64;
+        let (sin_step, cos_step) = step.sin_cos();
+        let (sin_half, cos_half) = (0.5 * step).sin_cos();
+        Self {
+            points,
+            step,
+            cos_step,
+            sin_step,
+            cos_half,
+            sin_half,
+        }
+    }
+
+    /// The paper's rectangle rule over the positive half circle of a cosψ + b sinψ, as a
+    /// midpoint rule (the paper does not say which point of each strip; the midpoint is the
+    /// symmetric choice). Unlike the exact form, the nodes move with (a, b), and that motion is
+    /// part of the discrete model, so ψ1 carries derivatives here.
+    pub fn half_circle<T: Scalar>(&self, eps: T, a: T, b: T) -> JIntegrals<T> {
+        let r2 = a * a + b * b;
+        let (c1, s1) = if r2.re() > 0.0 {
+            let r = r2.sqrt();
+            (-b / r, a / r)
+        } else {
+            (T::one(), T::zero())
+        };
+        // Node i sits at ψ1 + (i + ½)Δ; successive nodes by rotation, no trigonometry per node.
+        let mut c = c1 * self.cos_half - s1 * self.sin_half;
+        let mut s = s1 * self.cos_half + c1 * self.sin_half;
+        let (mut j02, mut j11, mut j20) = (T::zero(), T::zero(), T::zero());
+        for _ in 0..self.points {
+            let d = eps * c + 1.0;
+            let w = (d * d * d).recip();
+            j02 += c * c * w;
+            j11 += s * c * w;
+            j20 += s * s * w;
+            let next_c = c * self.cos_step - s * self.sin_step;
+            s = s * self.cos_step + c * self.sin_step;
+            c = next_c;
+        }
+        JIntegrals {
+            j02: j02 * self.step,
+            j11: j11 * self.step,
+            j20: j20 * self.step,
+        }
+    }
+}
+
+/// f1(x) = x − sin x without cancellation for small |x| (Taylor series, error < 1e-17 relative
+/// for |x| < 1).
+pub(crate) fn x_minus_sin<T: Scalar>(x: T) -> T {
+    const C: [f64; 9] = [
+        1.0 / 6.0,
+        -1.0 / 120.0,
+        1.0 / 5040.0,
+        -1.0 / 362880.0,
+        1.0 / 39916800.0,
+        -1.0 / 6227020800.0,
+        1.0 / 1307674368000.0,
+        -1.0 / 355687428096000.0,
+        1.0 / 121645100408832000.0,
+    ];
+    if x.re().abs() < 1.0 {
+        x * x * x * horner(x * x, &C)
+    } else {
+        x - x.sin()
+    }
+}
+
+/// S4(x) = ∫₀ˣ sin⁴(g/2) dg = 3x/8 − sin x/2 + sin 2x/16, by its Taylor series for |x| < 1
+/// (the closed form cancels to ~x⁵/80 there).
+pub(crate) fn sin4_half_integral<T: Scalar>(x: T) -> T {
+    // Coefficient m of x^(5+2m): (−1)^m (2^(2m+1) − 1/2) / (2m + 5)!.
+    const D: [f64; 11] = [
+        0.0125,
+        -0.001488095238095238,
+        8.680555555555556e-05,
+        -3.1941438191438193e-06,
+        8.214200922534256e-08,
+        -1.5657567740901075e-09,
+        2.3030052098971334e-11,
+        -2.6936966544376273e-13,
+        2.5654547445902876e-15,
+        -2.0280332683345346e-17,
+        1.3520231459322324e-19,
+    ];
+    if x.re().abs() < 1.0 {
+        let x2 = x * x;
+        x2 * x2 * x * horner(x2, &D)
+    } else {
+        x * 0.375 - x.sin() * 0.5 + (x * 2.0).sin() * 0.0625
+    }
+}
+
+fn horner<T: Scalar>(y: T, coefficients: &[f64]) -> T {
+    coefficients
+        .iter()
+        .rev()
+        .fold(T::zero(), |acc, &c| acc * y + c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // Expected values: the closed forms 3x/8 − sin x/2 + sin 2x/16 and x − sin x at |x| near 1,
+    // where both they and the series are accurate, and Simpson's rule of sin⁴(g/2) at small x.
+    #[test]
+    fn series_match_closed_forms() {
+        for x in [0.999_f64, -0.7, 0.3, 1.0, 1.2] {
+            let closed = 0.375 * x - 0.5 * x.sin() + 0.0625 * (2.0 * x).sin();
+            assert!((sin4_half_integral(x) - closed).abs() < 1e-15);
+            assert!((x_minus_sin(x) - (x - x.sin())).abs() < 1e-15);
+        }
+        let x = 0.01_f64;
+        let n = 2000;
+        let h = x / n as f64;
+        let f = |g: f64| (0.5 * g).sin().powi(4);
+        let mut simpson = f(0.0) + f(x);
+        for i in 1..n {
+            simpson += if i % 2 == 1 { 4.0 } else { 2.0 } * f(i as f64 * h);
+        }
+        simpson *= h / 3.0;
+        assert!((sin4_half_integral(x) / simpson - 1.0).abs() < 1e-10);
+    }
+}

@@ -1,0 +1,230 @@
+//! Derived outputs shared by the short-bearing models: p_max and its angle, θ1/θ2, friction
+//! torque and power loss.
+//!
+//! Friction (DESIGN.md section 2, "Petroff-type"): the shear stress of the film on the journal
+//! surface is τ = −μRω/h − (h/2R) ∂p/∂θ (Couette plus Poiseuille part; the journal surface moves
+//! at Rω, the bearing is still). Its torque about the journal axis, counter-clockwise positive,
+//! is the torque of the film on the journal:
+//!
+//! ```text
+//! T = −μ R³ ω L ∫₀^2π dθ/h  +  ½ ∫∫ p ∂θh R dθ dz
+//!   = −2π μ R³ L ω / (c √(1 − ε²))  −  ½ (e × F)
+//! ```
+//!
+//! The Couette term is taken over the full film (the cavitated zone still carries lubricant
+//! streamers); the pressure term is integrated by parts, which turns it into −½ e × F for any of
+//! the three pressure fields. Translation of the journal surface (∝ |v|, c/R smaller than Rω)
+//! is dropped like the other c/R terms.
+//!
+//! Power loss = viscous dissipation = Couette part μR³ω²L∫dθ/h plus the axial Poiseuille part
+//! ∫∫ h³ (∂z p)²/(12μ) R dθ dz = μRL³/(4c) ∫ (a cosψ + b sinψ)²/(1 + ε cosψ)³ dψ ≥ 0,
+//! which equals −v·F + ½ ω (e × F) for these pressure fields; so the total is −T ω − F·v,
+//! the mechanical power fed into the film (a conservation check for the tests).
+
+use super::integrals::{positive_zone_start, sommerfeld_angle};
+use super::kinematics::{sqrt_one_minus_sq, Frame};
+use crate::physics::{BearingGeometry, FilmOutput, Kinematics};
+use std::f64::consts::{PI, TAU};
+
+/// Where a model's pressure zone is, for the reported outputs.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Zone {
+    /// (cos ψ, sin ψ) of the start and end of the model's pressure zone (θ1, θ2).
+    pub start: (f64, f64),
+    pub end: (f64, f64),
+    /// Sommerfeld-angle range [γ_lo, γ_hi] where the model's pressure is positive.
+    pub gamma_lo: f64,
+    pub gamma_hi: f64,
+}
+
+/// The positive-pressure half circle (ψ1, ψ1 + π) and its γ range (γ_hi may exceed π).
+pub(crate) fn positive_zone(frame: &Frame<f64>) -> Zone {
+    let (c1, s1) = positive_zone_start(frame.a, frame.b);
+    let s = sqrt_one_minus_sq(frame.eps);
+    let lo = sommerfeld_angle(frame.eps, s, c1, s1);
+    let mut hi = sommerfeld_angle(frame.eps, s, -c1, -s1);
+    if hi <= lo {
+        hi += TAU;
+    }
+    Zone {
+        start: (c1, s1),
+        end: (-c1, -s1),
+        gamma_lo: lo,
+        gamma_hi: hi,
+    }
+}
+
+/// Assembles a [`FilmOutput`] from a model's force and zone.
+pub(crate) fn assemble(
+    geometry: &BearingGeometry,
+    kinematics: &Kinematics,
+    frame: &Frame<f64>,
+    force: [f64; 2],
+    zone: &Zone,
+) -> FilmOutput {
+    let c = geometry.clearance_m;
+    let (mu, r, l) = (
+        geometry.viscosity_pa_s,
+        geometry.radius_m(),
+        geometry.length_m,
+    );
+    let eps = frame.eps;
+    let s = sqrt_one_minus_sq(eps);
+    let omega = kinematics.omega_rad_s;
+    let (e, v) = (kinematics.eccentricity_m, kinematics.velocity_m_s);
+
+    let (gamma_peak, peak) = pressure_peak(eps, s, frame.a, frame.b, zone.gamma_lo, zone.gamma_hi);
+    let s2 = s * s;
+    // p(θ, 0) = −G L²/(8h³) = 3μL²/(4c² s⁶) · P(γ) (see `pressure_shape`).
+    let p_max_pa = 0.75 * mu * l * l / (c * c * s2 * s2 * s2) * peak;
+    let (sg, cg) = gamma_peak.sin_cos();
+    let w = 1.0 - eps * cg;
+    let p_max_angle_rad = theta_of(frame, (cg - eps) / w, s * sg / w);
+
+    let couette_n_m_s = TAU * mu * r.powi(3) * l / (c * s);
+    let e_cross_f = e.x * force[1] - e.y * force[0];
+    let poiseuille_w = -(v.x * force[0] + v.y * force[1]) + 0.5 * omega * e_cross_f;
+    FilmOutput {
+        force_n: nalgebra::Vector2::new(force[0], force[1]),
+        eps,
+        h_min_m: c * (1.0 - eps),
+        p_max_pa,
+        p_max_angle_rad,
+        theta_1_rad: theta_of(frame, zone.start.0, zone.start.1),
+        theta_2_rad: theta_of(frame, zone.end.0, zone.end.1),
+        friction_torque_n_m: -couette_n_m_s * omega - 0.5 * e_cross_f,
+        // The Poiseuille part is a non-negative integral analytically; max() only removes a
+        // rounding-level negative value.
+        power_loss_w: couette_n_m_s * omega * omega + poiseuille_w.max(0.0),
+    }
+}
+
+/// θ ∈ [0, 2π) of the point ψ: θ = ψ + φ + π, i.e. the direction −(cosψ u + sinψ t).
+fn theta_of(frame: &Frame<f64>, cos_psi: f64, sin_psi: f64) -> f64 {
+    let t = frame.t();
+    let x = -(cos_psi * frame.u[0] + sin_psi * t[0]);
+    let y = -(cos_psi * frame.u[1] + sin_psi * t[1]);
+    let theta = y.atan2(x);
+    let wrapped = if theta < 0.0 { theta + TAU } else { theta };
+    if wrapped >= TAU {
+        0.0
+    } else {
+        wrapped
+    }
+}
+
+/// P(γ) = −q w² with q = a(cosγ − ε) + b s sinγ, w = 1 − ε cosγ: the mid-plane pressure
+/// −(a cosψ + b sinψ)/(1 + ε cosψ)³ times s⁶, a trigonometric polynomial of degree 3 in the
+/// Sommerfeld angle γ. In ψ the peak narrows like √(1 − ε); in γ it stays O(1) wide, which is
+/// why the peak search runs in γ. Returns (P, h) with P' = −w h.
+fn pressure_shape(eps: f64, s: f64, a: f64, b: f64, gamma: f64) -> (f64, f64, f64) {
+    let (sg, cg) = gamma.sin_cos();
+    let q = a * (cg - eps) + b * s * sg;
+    let dq = -a * sg + b * s * cg;
+    let ddq = -a * cg - b * s * sg;
+    let w = 1.0 - eps * cg;
+    let dw = eps * sg;
+    let ddw = eps * cg;
+    let h = dq * w + 2.0 * q * dw;
+    let dh = ddq * w + 3.0 * dq * dw + 2.0 * q * ddw;
+    (-q * w * w, h, dh)
+}
+
+/// Largest P over [lo, hi] and where: samples locate the peak, a safeguarded Newton iteration
+/// on P' = 0 refines it to rounding level. P has at most two local maxima on a half circle
+/// (its derivative is a degree-2 trigonometric polynomial), so 12 samples bracket the right one.
+fn pressure_peak(eps: f64, s: f64, a: f64, b: f64, lo: f64, hi: f64) -> (f64, f64) {
+    const SAMPLES: usize = 12;
+    let value = |g: f64| pressure_shape(eps, s, a, b, g).0;
+    if hi <= lo {
+        return (lo, value(lo).max(0.0));
+    }
+    let step = (hi - lo) / (SAMPLES - 1) as f64;
+    let node = |i: usize| {
+        if i + 1 == SAMPLES {
+            hi
+        } else {
+            lo + step * i as f64
+        }
+    };
+    let (mut best, mut best_value) = (0, f64::NEG_INFINITY);
+    for i in 0..SAMPLES {
+        let p = value(node(i));
+        if p > best_value {
+            best = i;
+            best_value = p;
+        }
+    }
+    let x_best = node(best);
+    let h_best = pressure_shape(eps, s, a, b, x_best).1;
+    // P increases where h < 0: the peak lies on that side of the best sample.
+    let bracket = if h_best < 0.0 && best + 1 < SAMPLES {
+        Some((x_best, node(best + 1)))
+    } else if h_best > 0.0 && best > 0 {
+        Some((node(best - 1), x_best))
+    } else {
+        None
+    };
+    let mut result = (x_best, best_value);
+    if let Some((x_lo, x_hi)) = bracket {
+        if let Some(x) = rising_root(|g| pressure_shape(eps, s, a, b, g), x_lo, x_hi) {
+            let p = value(x);
+            if p > result.1 {
+                result = (x, p);
+            }
+        }
+    }
+    (result.0, result.1.max(0.0))
+}
+
+/// Root of h in [lo, hi] where h goes from negative to positive (safeguarded Newton; `None`
+/// when the bracket does not change sign, e.g. the peak is at an end of the zone).
+fn rising_root(f: impl Fn(f64) -> (f64, f64, f64), mut lo: f64, mut hi: f64) -> Option<f64> {
+    let (_, h_lo, _) = f(lo);
+    let (_, h_hi, _) = f(hi);
+    if !(h_lo < 0.0 && h_hi > 0.0) {
+        return None;
+    }
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..60 {
+        let (_, h, dh) = f(x);
+        if h < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let newton = x - h / dh;
+        let next = if newton > lo && newton < hi && dh.is_finite() {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        let done = (next - x).abs() <= 4.0 * f64::EPSILON * (1.0 + x.abs()) || hi - lo <= 0.0;
+        x = next;
+        if done {
+            break;
+        }
+    }
+    Some(x)
+}
+
+/// γ range of the intersection of the positive half circle with Gümbel's fixed zone [0, π]
+/// (the map ψ → γ fixes 0 and π). Empty ranges collapse to one point.
+pub(crate) fn gumbel_zone(frame: &Frame<f64>) -> Zone {
+    let (c1, s1) = positive_zone_start(frame.a, frame.b);
+    let s = sqrt_one_minus_sq(frame.eps);
+    // ψ1 ∈ [0, π]: the overlap is (ψ1, π); otherwise it is (0, ψ1 − π).
+    let (gamma_lo, gamma_hi) = if s1 >= 0.0 {
+        let g = sommerfeld_angle(frame.eps, s, c1, s1.abs());
+        (g, PI)
+    } else {
+        let g = sommerfeld_angle(frame.eps, s, -c1, -s1);
+        (0.0, g)
+    };
+    Zone {
+        start: (1.0, 0.0),
+        end: (-1.0, 0.0),
+        gamma_lo,
+        gamma_hi: gamma_hi.max(gamma_lo),
+    }
+}
