@@ -30,6 +30,20 @@ pub struct FiniteOptions {
     pub cavitation: Cavitation,
     /// Relative tolerance of the complementarity solve.
     pub tolerance: f64,
+    /// Keep the circumferential (θ) pressure-flow term (default). `false` drops it, so the
+    /// FVM solves the short-bearing equation numerically (paper Table 8).
+    #[serde(default = "default_true")]
+    pub circumferential_flow: bool,
+    /// Grading of the θ mesh toward the minimum film, in [0, 1): 0 = uniform (the paper's
+    /// mesh, default). g > 0 places the cell faces at the Sommerfeld angles of an eccentricity
+    /// g·ε, so cells near h_min shrink like √((1 − gε)/(1 + gε)) (the pressure peak's width
+    /// scales like √(1 − ε)).
+    #[serde(default)]
+    pub theta_grading: f64,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl Default for FiniteOptions {
@@ -39,6 +53,8 @@ impl Default for FiniteOptions {
             n_z: 30,
             cavitation: Cavitation::Reynolds,
             tolerance: 1e-10,
+            circumferential_flow: true,
+            theta_grading: 0.0,
         }
     }
 }

@@ -1,19 +1,394 @@
-//! PLACEHOLDER (replaced by the FVM work): the Finite (FVM) model.
+//! The Finite model: a finite-volume solution of the full 2-D Reynolds equation
+//! (DESIGN.md section 2 item 4; paper Section 2.4).
+//!
+//! * mesh.rs: θ cells fixed to the line of centres (optionally graded toward h_min), z cells
+//!   folded about the mid-plane (the solution is even in z).
+//! * assemble.rs: the conservative discrete operator A p = b and the force weights.
+//! * envelope.rs: the direct solver (envelope Cholesky on the free cells).
+//! * complementarity.rs: Clip (linear solve, then p⁺) and Reynolds (p ≥ 0, A p − b ≥ 0,
+//!   p·(A p − b) = 0 by a primal–dual active-set method, warm-started).
+//! * sensitivity.rs: K, C and ∂F/∂ω from the discrete solution.
+//! * field.rs: derived outputs and the pressure field.
+
+mod assemble;
+mod complementarity;
+mod envelope;
+mod field;
+mod mesh;
+mod sensitivity;
+
+pub use field::PressureField;
 
 use super::{
-    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, FiniteOptions, Kinematics,
+    BearingGeometry, Cavitation, FilmCoefficients, FilmError, FilmModel, FilmOutput, FiniteOptions,
+    Kinematics,
 };
+use assemble::{Columns, Direction, Frame};
+use complementarity::Workspace;
+use field::Direction2;
+use mesh::{AxialMesh, ThetaMesh};
+use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
+/// Below this ε the tangential stiffness leaves out the term from the mesh turning with e:
+/// that term is a discretisation effect divided by |e| and would grow without bound as e → 0.
+const EPS_MESH_FOLLOWS: f64 = 1e-9;
+
+/// Largest folded system accepted (envelope storage ≈ cells · (2m + 1) doubles).
+const MAX_ENVELOPE: usize = 100_000_000;
+
+/// The FVM film model. Keeps the last pressure field and cavitated set as a warm start.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(try_from = "FiniteState", into = "FiniteState")]
 pub struct Finite {
     geometry: BearingGeometry,
+    options: FiniteOptions,
+    /// Line of centres of the last solution; None before the first or after a failure.
+    last: Option<Direction2>,
+    /// Meshes, warm start and buffers, boxed so that a `Film` stays small.
+    inner: Box<Inner>,
+}
+
+#[derive(Debug, Clone)]
+struct Inner {
+    theta: ThetaMesh,
+    axial: AxialMesh,
+    /// Folded pressure of the last solution [Pa] (cell order k·m + j).
+    pressure: Vec<f64>,
+    /// Cavitated flags of the last solution (the warm start of the next).
+    cavitated: Vec<bool>,
+    coef: Columns,
+    /// Clip: the unclipped linear solution.
+    linear: Vec<f64>,
+    ws: Workspace,
+    scratch: sensitivity::Scratch,
+}
+
+/// What a serialised Finite model holds: inputs and the warm start, not the scratch buffers.
+#[derive(Serialize, Deserialize)]
+struct FiniteState {
+    geometry: BearingGeometry,
+    options: FiniteOptions,
+    pressure_pa: Vec<f64>,
+    cavitated: Vec<bool>,
+    last: Option<Direction2>,
+}
+
+impl TryFrom<FiniteState> for Finite {
+    type Error = FilmError;
+    fn try_from(state: FiniteState) -> Result<Self, FilmError> {
+        let mut model = Finite::new(state.geometry, state.options)?;
+        if state.pressure_pa.len() == model.inner.pressure.len()
+            && state.cavitated.len() == model.inner.cavitated.len()
+            && state.pressure_pa.iter().all(|p| p.is_finite())
+        {
+            model.inner.pressure = state.pressure_pa;
+            model.inner.cavitated = state.cavitated;
+            model.last = state.last;
+        }
+        Ok(model)
+    }
+}
+
+impl From<Finite> for FiniteState {
+    fn from(model: Finite) -> Self {
+        Self {
+            geometry: model.geometry,
+            options: model.options,
+            pressure_pa: model.inner.pressure,
+            cavitated: model.inner.cavitated,
+            last: model.last,
+        }
+    }
+}
+
+fn invalid(name: &'static str, value: f64, reason: &'static str) -> FilmError {
+    FilmError::InvalidParameter {
+        name,
+        value,
+        reason,
+    }
 }
 
 impl Finite {
-    pub fn new(geometry: BearingGeometry, _options: FiniteOptions) -> Result<Self, FilmError> {
+    /// Builds the model, rejecting bad geometry, fewer than 4 cells in either direction, a
+    /// non-finite or non-positive tolerance, or a grading outside [0, 1).
+    pub fn new(geometry: BearingGeometry, options: FiniteOptions) -> Result<Self, FilmError> {
         geometry.validate()?;
-        Ok(Self { geometry })
+        if options.n_theta < 4 {
+            return Err(invalid(
+                "n_theta",
+                options.n_theta as f64,
+                "must be at least 4",
+            ));
+        }
+        if options.n_z < 4 {
+            return Err(invalid("n_z", options.n_z as f64, "must be at least 4"));
+        }
+        let m = options.n_z.div_ceil(2);
+        let too_big = options
+            .n_theta
+            .checked_mul(m)
+            .and_then(|cells| cells.checked_mul(2 * m + 1))
+            .is_none_or(|size| size > MAX_ENVELOPE);
+        if too_big {
+            return Err(invalid(
+                "n_z",
+                options.n_z as f64,
+                "mesh too large (n_theta · n_z² must stay below about 2e8)",
+            ));
+        }
+        if !options.tolerance.is_finite() || options.tolerance <= 0.0 {
+            return Err(invalid(
+                "tolerance",
+                options.tolerance,
+                "must be finite and > 0",
+            ));
+        }
+        if !(0.0..1.0).contains(&options.theta_grading) {
+            return Err(invalid(
+                "theta_grading",
+                options.theta_grading,
+                "must be in [0, 1)",
+            ));
+        }
+        let mut theta = ThetaMesh::default();
+        theta.rebuild(options.n_theta, 0.0, 0.0, geometry.clearance_m);
+        let axial = AxialMesh::new(options.n_z, geometry.length_m);
+        let cells = options.n_theta * m;
+        Ok(Self {
+            geometry,
+            options,
+            last: None,
+            inner: Box::new(Inner {
+                theta,
+                axial,
+                pressure: vec![0.0; cells],
+                cavitated: vec![false; cells],
+                coef: Columns::default(),
+                linear: vec![0.0; cells],
+                ws: Workspace::default(),
+                scratch: sensitivity::Scratch::default(),
+            }),
+        })
+    }
+
+    pub fn options(&self) -> &FiniteOptions {
+        &self.options
+    }
+
+    /// The last solved pressure field (None before the first successful evaluation).
+    pub fn pressure_field(&self) -> Option<PressureField> {
+        self.last
+            .map(|frame| field::pressure_field(&self.inner.theta, &self.inner.axial, frame, &self.inner.pressure))
+    }
+
+    /// Forgets the warm start (the next evaluation starts from the unconstrained solution).
+    pub fn reset_warm_start(&mut self) {
+        self.inner.cavitated.fill(false);
+    }
+
+    /// Largest relative violation of the complementarity conditions by the last solution
+    /// (see `complementarity::complementarity_violation`); None before the first evaluation.
+    pub fn complementarity_violation(&mut self) -> Option<f64> {
+        self.last?;
+        Some(complementarity::complementarity_violation(
+            &mut self.inner.ws,
+            &self.inner.coef,
+            &self.inner.axial,
+            &self.inner.pressure,
+        ))
+    }
+
+    fn frame_of(&self, kinematics: &Kinematics) -> Result<(Direction2, Frame), FilmError> {
+        kinematics.validate(&self.geometry)?;
+        let e = kinematics.eccentricity_m;
+        let e_r = e.norm();
+        // At e = 0 the line of centres is +X by convention (atan2(±0, −0) would give ±π).
+        let dir = if e_r > 0.0 {
+            Direction2 {
+                cos_phi: e.x / e_r,
+                sin_phi: e.y / e_r,
+            }
+        } else {
+            Direction2 {
+                cos_phi: 1.0,
+                sin_phi: 0.0,
+            }
+        };
+        let v = kinematics.velocity_m_s;
+        let frame = Frame {
+            radius_m: self.geometry.radius_m(),
+            clearance_m: self.geometry.clearance_m,
+            viscosity_pa_s: self.geometry.viscosity_pa_s,
+            e_r,
+            v_r: dir.cos_phi * v.x + dir.sin_phi * v.y,
+            v_t: -dir.sin_phi * v.x + dir.cos_phi * v.y,
+            omega: kinematics.omega_rad_s,
+            circumferential_flow: self.options.circumferential_flow,
+        };
+        Ok((dir, frame))
+    }
+
+    /// Solves for the pressure at `kinematics`; leaves the factorisation of the final free
+    /// system in the workspace for the sensitivities.
+    fn solve(
+        &mut self,
+        kinematics: &Kinematics,
+    ) -> Result<(Direction2, Frame, FilmOutput), FilmError> {
+        let (dir, frame) = self.frame_of(kinematics)?;
+        if self.options.theta_grading > 0.0 {
+            self.inner.theta.rebuild(
+                self.options.n_theta,
+                self.options.theta_grading,
+                frame.e_r / self.geometry.clearance_m,
+                self.geometry.clearance_m,
+            );
+        }
+        self.inner.coef.fill(&self.inner.theta, &self.inner.axial, &frame);
+        let result = match self.options.cavitation {
+            Cavitation::Reynolds => complementarity::solve_reynolds(
+                &mut self.inner.ws,
+                &self.inner.coef,
+                &self.inner.axial,
+                self.options.tolerance,
+                &mut self.inner.cavitated,
+                &mut self.inner.pressure,
+            )
+            .map(|_| ()),
+            Cavitation::Clip => {
+                self.inner.cavitated.fill(false);
+                complementarity::solve_free(
+                    &mut self.inner.ws,
+                    &self.inner.coef,
+                    &self.inner.axial,
+                    &self.inner.cavitated,
+                    &mut self.inner.linear,
+                )
+                .map(|()| {
+                    for (p, lin) in self.inner.pressure.iter_mut().zip(&self.inner.linear) {
+                        *p = lin.max(0.0);
+                    }
+                })
+            }
+        };
+        if let Err(error) = result {
+            self.reset_warm_start();
+            self.last = None;
+            return Err(error);
+        }
+        self.last = Some(dir);
+        let state = field::State {
+            geometry: &self.geometry,
+            mesh: &self.inner.theta,
+            axial: &self.inner.axial,
+            coef: &self.inner.coef,
+            frame: dir,
+            e: kinematics.eccentricity_m,
+            omega: kinematics.omega_rad_s,
+        };
+        let output = field::outputs(&state, &self.inner.pressure, &mut self.inner.ws.ax);
+        check_finite(&output)?;
+        Ok((dir, frame, output))
+    }
+
+    fn coefficients(
+        &mut self,
+        dir: Direction2,
+        frame: &Frame,
+        output: &FilmOutput,
+        kinematics: &Kinematics,
+    ) -> Result<FilmCoefficients, FilmError> {
+        let clipped = self.options.cavitation == Cavitation::Clip;
+        let solution = sensitivity::Solution {
+            coef: &self.inner.coef,
+            linear: if clipped {
+                &self.inner.linear
+            } else {
+                &self.inner.pressure
+            },
+            pressure: &self.inner.pressure,
+            clipped,
+        };
+        let mut d = |direction| {
+            sensitivity::force_derivative(
+                &mut self.inner.ws,
+                &mut self.inner.scratch,
+                &self.inner.theta,
+                &self.inner.axial,
+                frame,
+                &solution,
+                direction,
+            )
+        };
+        let d_er = d(Direction::Radial);
+        let d_vr = d(Direction::RadialVelocity);
+        let d_vt = d(Direction::TangentialVelocity);
+        let d_omega = d(Direction::Omega);
+        let rot = Matrix2::new(dir.cos_phi, -dir.sin_phi, dir.sin_phi, dir.cos_phi);
+        let dfdv_local = Matrix2::new(d_vr[0], d_vt[0], d_vr[1], d_vt[1]);
+        let dfdv = rot * dfdv_local * rot.transpose();
+        let dfde_r = rot * Vector2::new(d_er[0], d_er[1]);
+        let eps = frame.e_r / self.geometry.clearance_m;
+        let dfde_t = if eps > EPS_MESH_FOLLOWS {
+            // F(Q e, Q v) = Q F(e, v) for every rotation Q (the mesh turns with e), so along
+            // e_t: |e| ∂F/∂e_t = J F − (∂F/∂v) J v, J the 90° rotation. This includes the mesh
+            // turning, so it is the exact derivative of what `evaluate` returns.
+            let f = output.force_n;
+            let v = kinematics.velocity_m_s;
+            let jf = Vector2::new(-f.y, f.x);
+            let jv = Vector2::new(-v.y, v.x);
+            (jf - dfdv * jv) / frame.e_r
+        } else {
+            let d_et = d(Direction::TangentialFixedMesh);
+            rot * Vector2::new(d_et[0], d_et[1])
+        };
+        let mut dfde_local = Matrix2::zeros();
+        dfde_local.set_column(0, &dfde_r);
+        dfde_local.set_column(1, &dfde_t);
+        let dfde = dfde_local * rot.transpose();
+        let coefficients = FilmCoefficients {
+            stiffness_n_m: -dfde,
+            damping_n_s_m: -dfdv,
+            force_per_omega_n_s: rot * Vector2::new(d_omega[0], d_omega[1]),
+        };
+        let finite = coefficients.stiffness_n_m.iter().all(|x| x.is_finite())
+            && coefficients.damping_n_s_m.iter().all(|x| x.is_finite())
+            && coefficients
+                .force_per_omega_n_s
+                .iter()
+                .all(|x| x.is_finite());
+        if finite {
+            Ok(coefficients)
+        } else {
+            Err(not_finite())
+        }
+    }
+}
+
+fn not_finite() -> FilmError {
+    FilmError::NotConverged {
+        solver: "finite-volume outputs (non-finite value)",
+        iterations: 0,
+        residual: f64::INFINITY,
+    }
+}
+
+fn check_finite(o: &FilmOutput) -> Result<(), FilmError> {
+    let values = [
+        o.force_n.x,
+        o.force_n.y,
+        o.p_max_pa,
+        o.p_max_angle_rad,
+        o.theta_1_rad,
+        o.theta_2_rad,
+        o.friction_torque_n_m,
+        o.power_loss_w,
+    ];
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(not_finite())
     }
 }
 
@@ -21,21 +396,17 @@ impl FilmModel for Finite {
     fn geometry(&self) -> &BearingGeometry {
         &self.geometry
     }
-    fn evaluate(&mut self, _: &Kinematics) -> Result<FilmOutput, FilmError> {
-        Err(FilmError::NotConverged {
-            solver: "placeholder",
-            iterations: 0,
-            residual: f64::NAN,
-        })
+
+    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
+        self.solve(kinematics).map(|(_, _, output)| output)
     }
+
     fn evaluate_linearized(
         &mut self,
-        _: &Kinematics,
+        kinematics: &Kinematics,
     ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        Err(FilmError::NotConverged {
-            solver: "placeholder",
-            iterations: 0,
-            residual: f64::NAN,
-        })
+        let (dir, frame, output) = self.solve(kinematics)?;
+        let coefficients = self.coefficients(dir, &frame, &output, kinematics)?;
+        Ok((output, coefficients))
     }
 }

@@ -1,0 +1,172 @@
+//! Derived outputs of a solved pressure field, and the field itself for plotting.
+
+use super::assemble::{apply, cell, force, Columns};
+use super::mesh::{AxialMesh, ThetaMesh};
+use crate::physics::{BearingGeometry, FilmOutput};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{PI, TAU};
+
+/// A pressure field on the FVM mesh, for plotting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PressureField {
+    /// θ of the cell centres in the bearing frame, counter-clockwise from +X [rad],
+    /// ascending in [0, 2π).
+    pub theta_rad: Vec<f64>,
+    /// z of the cell centres [m], ascending in (−L/2, L/2).
+    pub z_m: Vec<f64>,
+    /// Gauge pressure [Pa]: `pressure_pa[i * z_m.len() + j]` is at (`theta_rad[i]`, `z_m[j]`).
+    pub pressure_pa: Vec<f64>,
+}
+
+/// The line-of-centres frame of one evaluation: unit vector toward h_min in the bearing frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(super) struct Direction2 {
+    pub cos_phi: f64,
+    pub sin_phi: f64,
+}
+
+impl Direction2 {
+    /// θ (bearing frame, wrapped to [0, 2π)) of the line-of-centres angle ψ.
+    pub fn theta(self, psi: f64) -> f64 {
+        let theta = (psi + self.sin_phi.atan2(self.cos_phi) + PI).rem_euclid(TAU);
+        if theta >= TAU {
+            0.0
+        } else {
+            theta
+        }
+    }
+
+    /// Bearing-frame vector of line-of-centres components (r, t).
+    pub fn rotate_to_bearing(self, local: [f64; 2]) -> Vector2<f64> {
+        Vector2::new(
+            self.cos_phi * local[0] - self.sin_phi * local[1],
+            self.sin_phi * local[0] + self.cos_phi * local[1],
+        )
+    }
+}
+
+/// Everything `outputs` needs about the evaluated state.
+pub(super) struct State<'a> {
+    pub geometry: &'a BearingGeometry,
+    pub mesh: &'a ThetaMesh,
+    pub axial: &'a AxialMesh,
+    pub coef: &'a Columns,
+    pub frame: Direction2,
+    pub e: Vector2<f64>,
+    pub omega: f64,
+}
+
+/// Force, p_max, the positive zone, friction torque and power loss of the field `p`
+/// (`ax` is scratch for A·p).
+///
+/// Friction: the shear stress of the Couette–Poiseuille profile at the journal surface,
+/// τ = μωR/h + (h/2R) ∂p/∂θ, integrated over the whole surface with a full film (Petroff's
+/// assumption, also in the cavitated zone). The Couette part integrates exactly,
+/// ∫dθ/h = 2π/√(c² − |e|²); integrating the pressure part by parts (p periodic) turns it into
+/// (e × F)/2. So the torque of the film on the journal is
+///   T = −μωR³L·2π/√(c² − |e|²) − (e_x F_y − e_y F_x)/2.
+/// Power loss: the viscous dissipation of the same profile, ∫∫[μω²R²/h + h³|∇p|²/(12μ)] dA
+/// = μω²R³L·2π/√(c² − |e|²) + R/(12μ)·pᵀA p (the discrete Dirichlet energy), ≥ 0 by
+/// construction; for the complementarity solution it equals −Tω − F·v (energy balance).
+pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput {
+    let g = state.geometry;
+    let (r, l, c, mu) = (g.radius_m(), g.length_m, g.clearance_m, g.viscosity_pa_s);
+    let m = state.axial.m;
+    let n = state.mesh.n;
+    let e_norm = state.e.norm();
+    let force_n = state.frame.rotate_to_bearing(force(state.coef, state.axial, p));
+
+    // p_max over all cells; its θ is that of its column centre.
+    let (mut p_max, mut k_max) = (0.0, None);
+    for (idx, &value) in p.iter().enumerate() {
+        if value > p_max {
+            p_max = value;
+            k_max = Some(idx / m);
+        }
+    }
+    let theta_min_film = state.frame.theta(ThetaMesh::psi_min_film());
+    let p_max_angle_rad = k_max.map_or(theta_min_film, |k| state.frame.theta(state.mesh.centre[k]));
+
+    // Positive zone on the mid-plane row (the folded row nearest z = 0): the run of positive
+    // cells around the mid-plane maximum, bounded by the outer faces of its end cells.
+    let mid = |k: usize| p[cell(k, m - 1, m)];
+    let (theta_1_rad, theta_2_rad) = match (0..n).max_by(|&a, &b| mid(a).total_cmp(&mid(b))) {
+        Some(top) if mid(top) > 0.0 => {
+            let mut start = top;
+            let mut count = 1;
+            while count < n && mid((start + n - 1) % n) > 0.0 {
+                start = (start + n - 1) % n;
+                count += 1;
+            }
+            let mut end = top;
+            while count < n && mid((end + 1) % n) > 0.0 {
+                end = (end + 1) % n;
+                count += 1;
+            }
+            if count == n {
+                // Full film: the zone starts (and ends) at the maximum film, ψ = 0.
+                let theta = state.frame.theta(0.0);
+                (theta, theta)
+            } else {
+                (
+                    state.frame.theta(state.mesh.face[start]),
+                    state.frame.theta(state.mesh.face[end + 1]),
+                )
+            }
+        }
+        _ => (theta_min_film, theta_min_film),
+    };
+
+    let root = ((c - e_norm) * (c + e_norm)).sqrt();
+    let couette = mu * state.omega * r.powi(3) * l * TAU / root;
+    let cross = state.e.x * force_n.y - state.e.y * force_n.x;
+    let friction_torque_n_m = -couette - 0.5 * cross;
+    ax.resize(p.len(), 0.0);
+    apply(state.coef, state.axial, p, ax);
+    // pᵀ A_full p = 2 pᵀ A_folded p.
+    let energy: f64 = 2.0 * p.iter().zip(ax.iter()).map(|(a, b)| a * b).sum::<f64>();
+    let power_loss_w = couette * state.omega + r / (12.0 * mu) * energy.max(0.0);
+
+    FilmOutput {
+        force_n,
+        eps: e_norm / c,
+        h_min_m: c - e_norm,
+        p_max_pa: p_max,
+        p_max_angle_rad,
+        theta_1_rad,
+        theta_2_rad,
+        friction_torque_n_m,
+        power_loss_w,
+    }
+}
+
+/// The full (unfolded) field, θ rotated to ascend from [0, 2π).
+pub(super) fn pressure_field(
+    mesh: &ThetaMesh,
+    axial: &AxialMesh,
+    frame: Direction2,
+    p: &[f64],
+) -> PressureField {
+    let n = mesh.n;
+    let m = axial.m;
+    let n_z = axial.n_z;
+    let theta: Vec<f64> = (0..n).map(|k| frame.theta(mesh.centre[k])).collect();
+    let first = (0..n)
+        .min_by(|&a, &b| theta[a].total_cmp(&theta[b]))
+        .unwrap_or(0);
+    let mut theta_rad = Vec::with_capacity(n);
+    let mut pressure_pa = Vec::with_capacity(n * n_z);
+    for i in 0..n {
+        let k = (first + i) % n;
+        theta_rad.push(theta[k]);
+        for j in 0..n_z {
+            pressure_pa.push(p[cell(k, j.min(n_z - 1 - j), m)]);
+        }
+    }
+    PressureField {
+        theta_rad,
+        z_m: axial.z_centre.clone(),
+        pressure_pa,
+    }
+}

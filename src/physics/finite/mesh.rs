@@ -1,0 +1,162 @@
+//! The finite-volume meshes: θ cells in the line-of-centres angle ψ, and the z cells folded about
+//! the mid-plane.
+//!
+//! ψ = θ − φ − π is measured from the maximum film (DESIGN.md section 1), so a mesh fixed in ψ
+//! turns with the line of centres and the answer cannot depend on where the journal points.
+
+use std::f64::consts::{PI, TAU};
+
+/// θ mesh in ψ ∈ [0, 2π]: faces ψ_0 = 0 < … < ψ_n = 2π (cell k spans [ψ_k, ψ_k+1]).
+///
+/// Uniform, or graded toward h_min (ψ = π) by the Sommerfeld substitution
+/// tan(ψ/2) = a tan(γ/2), a = √((1 + ε_m)/(1 − ε_m)), ε_m = g·ε, with γ uniform: the map's slope
+/// at ψ = π is 1/a, so the cells there are √((1 − ε_m)/(1 + ε_m)) times the uniform width.
+#[derive(Debug, Clone, Default)]
+pub(super) struct ThetaMesh {
+    pub n: usize,
+    /// Face angles ψ_k [rad], k = 0..=n.
+    pub face: Vec<f64>,
+    /// Centre angles [rad] (images of the γ mid-points), k = 0..n.
+    pub centre: Vec<f64>,
+    /// dψ/de_r of the faces and centres [rad/m] (zero for a uniform mesh).
+    pub face_rate: Vec<f64>,
+    pub centre_rate: Vec<f64>,
+    pub cos_face: Vec<f64>,
+    pub sin_face: Vec<f64>,
+    pub cos_centre: Vec<f64>,
+    pub sin_centre: Vec<f64>,
+}
+
+impl ThetaMesh {
+    /// Builds (or rebuilds in place, without allocating after the first call) the mesh for
+    /// grading `grading` at eccentricity ratio `eps`; `clearance_m` converts dψ/dε to dψ/de_r.
+    pub fn rebuild(&mut self, n: usize, grading: f64, eps: f64, clearance_m: f64) {
+        self.n = n;
+        for v in [&mut self.face, &mut self.face_rate] {
+            v.resize(n + 1, 0.0);
+        }
+        for v in [
+            &mut self.centre,
+            &mut self.centre_rate,
+            &mut self.cos_centre,
+            &mut self.sin_centre,
+        ] {
+            v.resize(n, 0.0);
+        }
+        self.cos_face.resize(n + 1, 0.0);
+        self.sin_face.resize(n + 1, 0.0);
+        let eps_m = grading * eps;
+        let a = ((1.0 + eps_m) / (1.0 - eps_m)).sqrt();
+        // da/de_r = g/c · da/dε_m
+        let da_der = grading / clearance_m / (a * (1.0 - eps_m) * (1.0 - eps_m));
+        let step = TAU / n as f64;
+        let map = |gamma: f64| -> (f64, f64) {
+            let (s, c) = (0.5 * gamma).sin_cos();
+            // atan2 with sin(γ/2) ≥ 0 stays on the continuous branch ψ ∈ [0, 2π].
+            let psi = 2.0 * (a * s).atan2(c);
+            let dpsi_da = gamma.sin() / (c * c + a * a * s * s);
+            (psi, dpsi_da * da_der)
+        };
+        for k in 0..=n {
+            let (psi, rate) = if k == 0 {
+                (0.0, 0.0)
+            } else if k == n {
+                (TAU, 0.0)
+            } else {
+                map(k as f64 * step)
+            };
+            self.face[k] = psi;
+            self.face_rate[k] = rate;
+            (self.sin_face[k], self.cos_face[k]) = psi.sin_cos();
+        }
+        for k in 0..n {
+            let (psi, rate) = map((k as f64 + 0.5) * step);
+            self.centre[k] = psi;
+            self.centre_rate[k] = rate;
+            (self.sin_centre[k], self.cos_centre[k]) = psi.sin_cos();
+        }
+    }
+
+    /// ψ distance from centre k to centre k + 1 across face k + 1 (periodic).
+    pub fn gap(&self, k: usize) -> f64 {
+        if k + 1 == self.n {
+            self.centre[0] + TAU - self.centre[k]
+        } else {
+            self.centre[k + 1] - self.centre[k]
+        }
+    }
+
+    /// d(gap)/de_r.
+    pub fn gap_rate(&self, k: usize) -> f64 {
+        let next = if k + 1 == self.n { 0 } else { k + 1 };
+        self.centre_rate[next] - self.centre_rate[k]
+    }
+
+    /// The ψ of h_min is π: used to put θ in the bearing frame.
+    pub const fn psi_min_film() -> f64 {
+        PI
+    }
+}
+
+/// Axial mesh: `n_z` uniform cells on [−L/2, L/2], p = 0 at both ends. The solution is even in
+/// z (h, the source and the boundary conditions are), so the unknowns are the `m = ⌈n_z/2⌉`
+/// cells of one half: with P the prolongation (half → full), the folded operator is PᵀT P / 2,
+/// symmetric, and `weight` = (multiplicity of the folded cell) / 2 scales the θ terms and the
+/// source in the same way.
+#[derive(Debug, Clone, Default)]
+pub(super) struct AxialMesh {
+    pub n_z: usize,
+    pub m: usize,
+    /// Cell height Δz [m].
+    pub dz: f64,
+    /// Folded −d²/dz² (times Δz): diagonal [1/m] and coupling of j with j + 1 [1/m] (< 0).
+    pub diag: Vec<f64>,
+    pub off: Vec<f64>,
+    /// 1 for mirrored cells, ½ for the middle cell of an odd n_z.
+    pub weight: Vec<f64>,
+    /// Centres of all n_z cells [m].
+    pub z_centre: Vec<f64>,
+}
+
+impl AxialMesh {
+    pub fn new(n_z: usize, length_m: f64) -> Self {
+        let m = n_z.div_ceil(2);
+        let dz = length_m / n_z as f64;
+        let fold = |a: usize| a.min(n_z - 1 - a);
+        let mut diag = vec![0.0; m];
+        let mut off = vec![0.0; m.saturating_sub(1)];
+        // Full operator: conductance 1/Δz between cells, 2/Δz from an end cell to its wall.
+        let mut add = |a: usize, b: usize, value: f64| {
+            let (ra, rb) = (fold(a), fold(b));
+            if ra == rb {
+                diag[ra] += 0.5 * value;
+            } else if ra < rb {
+                off[ra] += 0.5 * value;
+            }
+        };
+        for a in 0..n_z {
+            let wall = if a == 0 || a == n_z - 1 { 2.0 } else { 0.0 };
+            let neighbours = if a == 0 || a == n_z - 1 { 1.0 } else { 2.0 };
+            add(a, a, (wall + neighbours) / dz);
+            if a + 1 < n_z {
+                add(a, a + 1, -1.0 / dz);
+                add(a + 1, a, -1.0 / dz);
+            }
+        }
+        let weight = (0..m)
+            .map(|j| if n_z - 1 - j == j { 0.5 } else { 1.0 })
+            .collect();
+        let z_centre = (0..n_z)
+            .map(|j| -0.5 * length_m + (j as f64 + 0.5) * dz)
+            .collect();
+        Self {
+            n_z,
+            m,
+            dz,
+            diag,
+            off,
+            weight,
+            z_centre,
+        }
+    }
+}
