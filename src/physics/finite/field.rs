@@ -75,7 +75,9 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
     let m = state.axial.m;
     let n = state.mesh.n;
     let e_norm = state.e.norm();
-    let force_n = state.frame.rotate_to_bearing(force(state.coef, state.axial, p));
+    let force_n = state
+        .frame
+        .rotate_to_bearing(force(state.coef, state.axial, p));
 
     // p_max over all cells; its θ is that of its column centre.
     let (mut p_max, mut k_max) = (0.0, None);

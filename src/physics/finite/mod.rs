@@ -179,8 +179,14 @@ impl Finite {
 
     /// The last solved pressure field (None before the first successful evaluation).
     pub fn pressure_field(&self) -> Option<PressureField> {
-        self.last
-            .map(|frame| field::pressure_field(&self.inner.theta, &self.inner.axial, frame, &self.inner.pressure))
+        self.last.map(|frame| {
+            field::pressure_field(
+                &self.inner.theta,
+                &self.inner.axial,
+                frame,
+                &self.inner.pressure,
+            )
+        })
     }
 
     /// Forgets the warm start (the next evaluation starts from the unconstrained solution).
@@ -245,7 +251,9 @@ impl Finite {
                 self.geometry.clearance_m,
             );
         }
-        self.inner.coef.fill(&self.inner.theta, &self.inner.axial, &frame);
+        self.inner
+            .coef
+            .fill(&self.inner.theta, &self.inner.axial, &frame);
         let result = match self.options.cavitation {
             Cavitation::Reynolds => complementarity::solve_reynolds(
                 &mut self.inner.ws,
