@@ -45,6 +45,8 @@ pub struct Finite {
     options: FiniteOptions,
     /// Line of centres of the last solution; None before the first or after a failure.
     last: Option<Direction2>,
+    /// Linear solves (factorisations) the last evaluation needed.
+    last_solves: usize,
     /// Meshes, warm start and buffers, boxed so that a `Film` stays small.
     inner: Box<Inner>,
 }
@@ -160,6 +162,7 @@ impl Finite {
             geometry,
             options,
             last: None,
+            last_solves: 0,
             inner: Box::new(Inner {
                 theta,
                 axial,
@@ -187,6 +190,12 @@ impl Finite {
                 &self.inner.pressure,
             )
         })
+    }
+
+    /// Number of linear solves (factorisations) the last evaluation needed: 1 for Clip; for
+    /// Reynolds, the active-set iterations (1 when the warm-started cavitated set was right).
+    pub fn last_linear_solves(&self) -> usize {
+        self.last_solves
     }
 
     /// Forgets the warm start (the next evaluation starts from the unconstrained solution).
@@ -263,7 +272,7 @@ impl Finite {
                 &mut self.inner.cavitated,
                 &mut self.inner.pressure,
             )
-            .map(|_| ()),
+            .map(|solves| self.last_solves = solves),
             Cavitation::Clip => {
                 self.inner.cavitated.fill(false);
                 complementarity::solve_free(
@@ -274,6 +283,7 @@ impl Finite {
                     &mut self.inner.linear,
                 )
                 .map(|()| {
+                    self.last_solves = 1;
                     for (p, lin) in self.inner.pressure.iter_mut().zip(&self.inner.linear) {
                         *p = lin.max(0.0);
                     }
