@@ -4,6 +4,9 @@ mod case;
 pub mod errors;
 pub mod paper;
 pub mod plots;
+mod reproduce;
+
+pub use reproduce::{reproduce, StudyOptions};
 
 pub use case::{Case, CaseCoupling, CaseResult, ModelChoice};
 

@@ -116,21 +116,33 @@ fn write_outputs(
     let mut errors_csv = String::from("ld,model,eps_x,eps_y,F_x,F_y\n");
     let mut timings_csv = String::from("ld,model,coupling,wall_s,steps,force_evaluations\n");
     let mut report = String::new();
-    writeln!(report, "# Reproduction of Daniel, Machado & Cavalca (2016)\n").unwrap();
+    writeln!(
+        report,
+        "# Reproduction of Daniel, Machado & Cavalca (2016)\n"
+    )
+    .unwrap();
     writeln!(report, "{}", settings_text(options, window)).unwrap();
 
     let by_ratio: BTreeMap<String, Vec<&Run>> = runs.iter().fold(BTreeMap::new(), |mut m, r| {
         m.entry(format!("{:.1}", r.ld)).or_default().push(r);
         m
     });
-    writeln!(report, "## Global errors (Eq. 26) against the Finite model, %\n").unwrap();
+    writeln!(
+        report,
+        "## Global errors (Eq. 26) against the Finite model, %\n"
+    )
+    .unwrap();
     for (key, ratio_runs) in &by_ratio {
         let ld = ratio_runs[0].ld;
         let reference = ratio_runs
             .iter()
             .find(|r| r.model == ModelChoice::Finite && r.label == "finite");
         writeln!(report, "### L/D = {key}\n").unwrap();
-        writeln!(report, "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |").unwrap();
+        writeln!(
+            report,
+            "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |"
+        )
+        .unwrap();
         writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
         for run in ratio_runs.iter().filter(|r| r.label != "finite") {
             let ours = reference.and_then(|reference| {
@@ -148,12 +160,27 @@ fn write_outputs(
                 (paper::global_error_percent(run.model, ld), ours)
             };
             if let Some(e) = ours_row {
-                writeln!(errors_csv, "{ld},{},{:.3},{:.3},{:.3},{:.3}", run.label, e[0], e[1], e[2], e[3]).unwrap();
+                writeln!(
+                    errors_csv,
+                    "{ld},{},{:.3},{:.3},{:.3},{:.3}",
+                    run.label, e[0], e[1], e[2], e[3]
+                )
+                .unwrap();
             }
-            writeln!(report, "| {} | {} | {} |", run.label, cells(ours_row), cells(paper_row)).unwrap();
+            writeln!(
+                report,
+                "| {} | {} | {} |",
+                run.label,
+                cells(ours_row),
+                cells(paper_row)
+            )
+            .unwrap();
         }
         writeln!(report).unwrap();
-        if let Some(short) = ratio_runs.iter().find(|r| r.label.starts_with("finite (short")) {
+        if let Some(short) = ratio_runs
+            .iter()
+            .find(|r| r.label.starts_with("finite (short"))
+        {
             if let Some(dynamic) = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic) {
                 let e = errors::global_errors_percent(
                     &dynamic.result.samples,
@@ -162,9 +189,19 @@ fn write_outputs(
                     window.1,
                 );
                 writeln!(report, "Table 8 (Dynamic against the FVM solution of the short-bearing equation, L/D = {key}):\n").unwrap();
-                writeln!(report, "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |").unwrap();
+                writeln!(
+                    report,
+                    "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |"
+                )
+                .unwrap();
                 writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
-                writeln!(report, "| dynamic | {} | {} |\n", cells(e), cells(Some(paper::SHORT_BEARING_ERROR_PERCENT))).unwrap();
+                writeln!(
+                    report,
+                    "| dynamic | {} | {} |\n",
+                    cells(e),
+                    cells(Some(paper::SHORT_BEARING_ERROR_PERCENT))
+                )
+                .unwrap();
             }
         }
     }
@@ -176,14 +213,31 @@ fn write_outputs(
         let dynamic = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic);
         for run in ratio_runs {
             let r = &run.result;
-            writeln!(timings_csv, "{},{},{},{:.4},{},{}", run.ld, run.label, run.coupling, r.wall_s, r.steps, r.force_evaluations).unwrap();
+            writeln!(
+                timings_csv,
+                "{},{},{},{:.4},{},{}",
+                run.ld, run.label, run.coupling, r.wall_s, r.steps, r.force_evaluations
+            )
+            .unwrap();
             let ratio = dynamic.map(|d| r.wall_s / d.result.wall_s);
-            let paper_time = (run.label == run.model.name()).then(|| paper::run_time_s(run.model, run.ld)).flatten();
-            let paper_ratio = paper_time.zip(paper::run_time_s(ModelChoice::Dynamic, run.ld)).map(|(a, b)| a / b);
+            let paper_time = (run.label == run.model.name())
+                .then(|| paper::run_time_s(run.model, run.ld))
+                .flatten();
+            let paper_ratio = paper_time
+                .zip(paper::run_time_s(ModelChoice::Dynamic, run.ld))
+                .map(|(a, b)| a / b);
             writeln!(
                 report,
                 "| {} | {} | {} | {:.3} | {} | {} | {} | {} | {} |",
-                run.ld, run.label, run.coupling, r.wall_s, opt(ratio, 1), opt(paper_time, 1), opt(paper_ratio, 1), r.steps, r.force_evaluations
+                run.ld,
+                run.label,
+                run.coupling,
+                r.wall_s,
+                opt(ratio, 1),
+                opt(paper_time, 1),
+                opt(paper_ratio, 1),
+                r.steps,
+                r.force_evaluations
             )
             .unwrap();
         }
