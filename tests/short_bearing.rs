@@ -282,8 +282,13 @@ fn gumbel_reproduces_ocvirk_load_and_attitude() {
 #[test]
 fn p_max_and_zone_match_direct_scan() {
     // Reference: p(θ, 0) from DESIGN's G(θ) scanned on 400 001 points over the positive zone
-    // (θ where G < 0), max over the scan; θ1/θ2 = the zeros of G.
-    for &(eps, phi, ed, pd, w) in &CASES {
+    // (θ where G < 0), max over the scan; θ1/θ2 = the zeros of G. The extra cases separate
+    // the journal at ε > 1/2, where the thick-film pressure has two nearly equal peaks.
+    let extra = [
+        (0.8, 1.0, -100.0, 5.0, 0.0),
+        (0.95, -2.0, -50.0, -3.0, 10.0),
+    ];
+    for &(eps, phi, ed, pd, w) in CASES.iter().chain(&extra) {
         let k = state(eps, phi, ed, pd, w);
         let r = Reference { g: geometry(), k };
         let bp = r.breakpoints();
@@ -324,6 +329,21 @@ fn p_max_and_zone_match_direct_scan() {
         // The full-film model's pressure field has the same positive part.
         let s = Sommerfeld::new(geometry()).unwrap().evaluate(&k).unwrap();
         assert!((s.p_max_pa - out.p_max_pa).abs() <= 1e-12 * out.p_max_pa);
+        // Gümbel: the largest positive pressure on its fixed zone θ ∈ [φ + π, φ + 2π].
+        let phi = attitude(&k);
+        let gumbel_scan = (0..=n)
+            .map(|i| r.p_mid(phi + PI + PI * i as f64 / n as f64))
+            .fold(0.0, f64::max);
+        let g = Gumbel::new(geometry()).unwrap().evaluate(&k).unwrap();
+        assert!(
+            g.p_max_pa >= gumbel_scan * (1.0 - 1e-12),
+            "eps {eps}: Gümbel below scan"
+        );
+        assert!(
+            g.p_max_pa <= gumbel_scan * (1.0 + 1e-6) + 1e-300,
+            "eps {eps}: Gümbel"
+        );
+        assert!(angle(g.theta_1_rad, phi + PI) < 1e-12 && angle(g.theta_2_rad, phi) < 1e-12);
     }
 }
 

@@ -58,29 +58,83 @@ pub(crate) fn positive_zone_start(a: f64, b: f64) -> (f64, f64) {
 pub(crate) fn exact_half_circle<T: Scalar>(eps: T, cos_psi1: f64, sin_psi1: f64) -> JIntegrals<T> {
     let s = sqrt_one_minus_sq(eps);
     let delta = T::one() - eps;
-    let gamma1 = sommerfeld_angle(eps, s, cos_psi1, sin_psi1);
-    let mut gamma2 = sommerfeld_angle(eps, s, -cos_psi1, -sin_psi1);
+    let end1 = SommerfeldPoint::new(eps, s, cos_psi1, sin_psi1);
+    let mut end2 = SommerfeldPoint::new(eps, s, -cos_psi1, -sin_psi1);
     // The map ψ → γ is increasing, and a half circle in ψ is shorter than 2π in γ.
-    if gamma2.re() <= gamma1.re() {
-        gamma2 += TAU;
+    if end2.gamma.re() <= end1.gamma.re() {
+        end2.gamma += TAU;
     }
-    let f02 = |g: T| delta * delta * g - delta * x_minus_sin(g) * 2.0 + sin4_half_integral(g) * 4.0;
+    let f02 = |p: &SommerfeldPoint<T>| {
+        delta * delta * p.gamma - delta * p.x_minus_sin() * 2.0 + p.sin4_half_integral() * 4.0
+    };
     let s2 = s * s;
     let s3 = s2 * s;
-    let j11_anti = |c: f64| {
-        let d = eps * c + 1.0;
-        -(d * d).recip() * (0.5 * c * c)
-    };
     JIntegrals {
-        j02: (f02(gamma2) - f02(gamma1)) / (s3 * s2),
-        j11: j11_anti(-cos_psi1) - j11_anti(cos_psi1),
-        j20: (x_minus_sin(gamma2 * 2.0) - x_minus_sin(gamma1 * 2.0)) / (s3 * 4.0),
+        j02: (f02(&end2) - f02(&end1)) / (s3 * s2),
+        j11: end2.j11_antiderivative() - end1.j11_antiderivative(),
+        j20: (end2.two_x_minus_sin_two() - end1.two_x_minus_sin_two()) / (s3 * 4.0),
     }
 }
 
 /// The Sommerfeld angle γ(ψ) ∈ (−π, π] of the point (cos ψ, sin ψ).
 pub(crate) fn sommerfeld_angle<T: Scalar>(eps: T, s: T, cos_psi: f64, sin_psi: f64) -> T {
     (s * sin_psi).atan2(eps + cos_psi)
+}
+
+/// One limit: γ with its sine and cosine, which are algebraic in ψ (no trigonometric calls).
+struct SommerfeldPoint<T> {
+    gamma: T,
+    sin: T,
+    cos: T,
+    /// 1 + ε cos ψ.
+    d: T,
+    cos_psi: f64,
+}
+
+impl<T: Scalar> SommerfeldPoint<T> {
+    fn new(eps: T, s: T, cos_psi: f64, sin_psi: f64) -> Self {
+        let d = eps * cos_psi + 1.0;
+        let inv_d = d.recip();
+        Self {
+            gamma: sommerfeld_angle(eps, s, cos_psi, sin_psi),
+            sin: s * sin_psi * inv_d,
+            cos: (eps + cos_psi) * inv_d,
+            d,
+            cos_psi,
+        }
+    }
+
+    /// γ − sin γ (series for small |γ|, see [`x_minus_sin`]).
+    fn x_minus_sin(&self) -> T {
+        if self.gamma.re().abs() < 1.0 {
+            x_minus_sin(self.gamma)
+        } else {
+            self.gamma - self.sin
+        }
+    }
+
+    /// 2γ − sin 2γ.
+    fn two_x_minus_sin_two(&self) -> T {
+        if self.gamma.re().abs() < 0.5 {
+            x_minus_sin(self.gamma * 2.0)
+        } else {
+            (self.gamma - self.sin * self.cos) * 2.0
+        }
+    }
+
+    /// S4(γ) (series for small |γ|, see [`sin4_half_integral`]).
+    fn sin4_half_integral(&self) -> T {
+        if self.gamma.re().abs() < 1.0 {
+            sin4_half_integral(self.gamma)
+        } else {
+            self.gamma * 0.375 - self.sin * 0.5 + self.sin * self.cos * 0.125
+        }
+    }
+
+    /// −cos²ψ / (2 (1 + ε cos ψ)²).
+    fn j11_antiderivative(&self) -> T {
+        -(self.d * self.d).recip() * (0.5 * self.cos_psi * self.cos_psi)
+    }
 }
 
 /// Precomputed rotation of the rectangle rule (points ≥ 1).

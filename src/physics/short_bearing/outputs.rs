@@ -73,11 +73,10 @@ pub(crate) fn assemble(
     let omega = kinematics.omega_rad_s;
     let (e, v) = (kinematics.eccentricity_m, kinematics.velocity_m_s);
 
-    let (gamma_peak, peak) = pressure_peak(eps, s, frame.a, frame.b, zone.gamma_lo, zone.gamma_hi);
+    let ((cg, sg), peak) = pressure_peak(eps, s, frame.a, frame.b, zone.gamma_lo, zone.gamma_hi);
     let s2 = s * s;
     // p(θ, 0) = −G L²/(8h³) = 3μL²/(4c² s⁶) · P(γ) (see `pressure_shape`).
     let p_max_pa = 0.75 * mu * l * l / (c * c * s2 * s2 * s2) * peak;
-    let (sg, cg) = gamma_peak.sin_cos();
     let w = 1.0 - eps * cg;
     let p_max_angle_rad = theta_of(frame, (cg - eps) / w, s * sg / w);
 
@@ -116,96 +115,131 @@ fn theta_of(frame: &Frame<f64>, cos_psi: f64, sin_psi: f64) -> f64 {
 /// P(γ) = −q w² with q = a(cosγ − ε) + b s sinγ, w = 1 − ε cosγ: the mid-plane pressure
 /// −(a cosψ + b sinψ)/(1 + ε cosψ)³ times s⁶, a trigonometric polynomial of degree 3 in the
 /// Sommerfeld angle γ. In ψ the peak narrows like √(1 − ε); in γ it stays O(1) wide, which is
-/// why the peak search runs in γ. Returns (P, h) with P' = −w h.
-fn pressure_shape(eps: f64, s: f64, a: f64, b: f64, gamma: f64) -> (f64, f64, f64) {
-    let (sg, cg) = gamma.sin_cos();
-    let q = a * (cg - eps) + b * s * sg;
-    let dq = -a * sg + b * s * cg;
-    let ddq = -a * cg - b * s * sg;
-    let w = 1.0 - eps * cg;
-    let dw = eps * sg;
-    let ddw = eps * cg;
-    let h = dq * w + 2.0 * q * dw;
-    let dh = ddq * w + 3.0 * dq * dw + 2.0 * q * ddw;
-    (-q * w * w, h, dh)
+/// why the peak search runs in γ.
+#[derive(Clone, Copy)]
+struct Shape {
+    eps: f64,
+    a: f64,
+    bs: f64,
 }
 
-/// Largest P over [lo, hi] and where: samples locate the peak, a safeguarded Newton iteration
-/// on P' = 0 refines it to rounding level. P has at most two local maxima on a half circle
-/// (its derivative is a degree-2 trigonometric polynomial), so 12 samples bracket the right one.
-fn pressure_peak(eps: f64, s: f64, a: f64, b: f64, lo: f64, hi: f64) -> (f64, f64) {
+impl Shape {
+    fn value(&self, (cg, sg): (f64, f64)) -> f64 {
+        let q = self.a * (cg - self.eps) + self.bs * sg;
+        let w = 1.0 - self.eps * cg;
+        -q * w * w
+    }
+
+    /// (h, h') with P' = −w h: P rises where h < 0.
+    fn slope(&self, (cg, sg): (f64, f64)) -> (f64, f64) {
+        let (a, bs, eps) = (self.a, self.bs, self.eps);
+        let q = a * (cg - eps) + bs * sg;
+        let dq = -a * sg + bs * cg;
+        let ddq = -a * cg - bs * sg;
+        let w = 1.0 - eps * cg;
+        let dw = eps * sg;
+        let h = dq * w + 2.0 * q * dw;
+        let dh = ddq * w + 3.0 * dq * dw + 2.0 * q * eps * cg;
+        (h, dh)
+    }
+}
+
+/// (cos, sin) of γ + δ from those of γ; small steps (all Newton steps but the first few) by
+/// Taylor series, then renormalised, so the refinement needs no trigonometric calls.
+fn rotate((c, s): (f64, f64), delta: f64) -> (f64, f64) {
+    let (sd, cd) = if delta.abs() < 1e-2 {
+        let d2 = delta * delta;
+        (
+            delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0))),
+            1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0))),
+        )
+    } else {
+        delta.sin_cos()
+    };
+    let (c2, s2) = (c * cd - s * sd, s * cd + c * sd);
+    let norm = (c2 * c2 + s2 * s2).sqrt();
+    (c2 / norm, s2 / norm)
+}
+
+/// Largest P over [lo, hi] as ((cos γ, sin γ), P): 12 samples (by rotation) locate the peak,
+/// a safeguarded Newton iteration on P' = 0 refines it to rounding level. P has at most two
+/// local maxima on a half circle (P' is a degree-2 trigonometric polynomial), so the samples
+/// bracket the right one.
+fn pressure_peak(eps: f64, s: f64, a: f64, b: f64, lo: f64, hi: f64) -> ((f64, f64), f64) {
     const SAMPLES: usize = 12;
-    let value = |g: f64| pressure_shape(eps, s, a, b, g).0;
+    let shape = Shape { eps, a, bs: b * s };
+    let (s_lo, c_lo) = lo.sin_cos();
     if hi <= lo {
-        return (lo, value(lo).max(0.0));
+        return ((c_lo, s_lo), shape.value((c_lo, s_lo)).max(0.0));
     }
     let step = (hi - lo) / (SAMPLES - 1) as f64;
-    let node = |i: usize| {
-        if i + 1 == SAMPLES {
-            hi
-        } else {
-            lo + step * i as f64
-        }
-    };
+    let (s_step, c_step) = step.sin_cos();
+    let mut nodes = [(0.0, 0.0); SAMPLES];
     let (mut best, mut best_value) = (0, f64::NEG_INFINITY);
-    for i in 0..SAMPLES {
-        let p = value(node(i));
+    let mut point = (c_lo, s_lo);
+    for (i, node) in nodes.iter_mut().enumerate() {
+        *node = point;
+        let p = shape.value(point);
         if p > best_value {
             best = i;
             best_value = p;
         }
+        point = (
+            point.0 * c_step - point.1 * s_step,
+            point.1 * c_step + point.0 * s_step,
+        );
     }
-    let x_best = node(best);
-    let h_best = pressure_shape(eps, s, a, b, x_best).1;
-    // P increases where h < 0: the peak lies on that side of the best sample.
+    let (h_best, _) = shape.slope(nodes[best]);
+    // The peak lies on the rising side of the best sample; offsets x are relative to it.
     let bracket = if h_best < 0.0 && best + 1 < SAMPLES {
-        Some((x_best, node(best + 1)))
+        Some((0.0, step, nodes[best + 1]))
     } else if h_best > 0.0 && best > 0 {
-        Some((node(best - 1), x_best))
+        Some((-step, 0.0, nodes[best - 1]))
     } else {
         None
     };
-    let mut result = (x_best, best_value);
-    if let Some((x_lo, x_hi)) = bracket {
-        if let Some(x) = rising_root(|g| pressure_shape(eps, s, a, b, g), x_lo, x_hi) {
-            let p = value(x);
+    let mut result = (nodes[best], best_value);
+    if let Some((x_lo, x_hi, other)) = bracket {
+        let (h_other, _) = shape.slope(other);
+        // A sign change of h means a maximum inside; otherwise the best sample stands.
+        if (h_best < 0.0) == (h_other > 0.0) {
+            let point = rising_root(&shape, nodes[best], x_lo, x_hi);
+            let p = shape.value(point);
             if p > result.1 {
-                result = (x, p);
+                result = (point, p);
             }
         }
     }
     (result.0, result.1.max(0.0))
 }
 
-/// Root of h in [lo, hi] where h goes from negative to positive (safeguarded Newton; `None`
-/// when the bracket does not change sign, e.g. the peak is at an end of the zone).
-fn rising_root(f: impl Fn(f64) -> (f64, f64, f64), mut lo: f64, mut hi: f64) -> Option<f64> {
-    let (_, h_lo, _) = f(lo);
-    let (_, h_hi, _) = f(hi);
-    if !(h_lo < 0.0 && h_hi > 0.0) {
-        return None;
-    }
-    let mut x = 0.5 * (lo + hi);
+/// Root of h in the offset bracket [lo, hi] (h(lo) < 0 < h(hi)) around the point at offset 0:
+/// Newton steps, bisection whenever Newton leaves the bracket.
+fn rising_root(shape: &Shape, start: (f64, f64), mut lo: f64, mut hi: f64) -> (f64, f64) {
+    let mut x = 0.0;
+    let mut point = start;
     for _ in 0..60 {
-        let (_, h, dh) = f(x);
+        let (h, dh) = shape.slope(point);
         if h < 0.0 {
             lo = x;
         } else {
             hi = x;
         }
         let newton = x - h / dh;
-        let next = if newton > lo && newton < hi && dh.is_finite() {
+        let next = if newton > lo && newton < hi {
             newton
         } else {
             0.5 * (lo + hi)
         };
-        let done = (next - x).abs() <= 4.0 * f64::EPSILON * (1.0 + x.abs()) || hi - lo <= 0.0;
+        let delta = next - x;
+        point = rotate(point, delta);
         x = next;
-        if done {
+        // Newton converges quadratically: after a Newton step of 1e-8 the error is ~1e-16.
+        if (delta.abs() < 1e-8 && next == newton) || hi - lo <= 1e-15 {
             break;
         }
     }
-    Some(x)
+    point
 }
 
 /// γ range of the intersection of the positive half circle with Gümbel's fixed zone [0, π]
