@@ -275,4 +275,59 @@ mod tests {
         simpson *= h / 3.0;
         assert!((sin4_half_integral(x) / simpson - 1.0).abs() < 1e-10);
     }
+
+    /// Double-exponential quadrature of one J integrand over (ψ1, ψ1 + π), split into pieces
+    /// narrower than the √(1 − ε) peak of 1/(1 + ε cos ψ)³.
+    fn reference(eps: f64, psi1: f64, integrand: impl Fn(f64) -> f64) -> f64 {
+        let f = |psi: f64| integrand(psi) / (1.0 + eps * psi.cos()).powi(3);
+        let n = (PI / (0.2 * (1.0 - eps).sqrt())).ceil() as usize;
+        let h = PI / n as f64;
+        (0..n)
+            .map(|i| {
+                let a = psi1 + h * i as f64;
+                quadrature::double_exponential::integrate(f, a, a + h, 1e-30).integral
+            })
+            .sum()
+    }
+
+    // Expected values: quadrature of the integrands as defined in DESIGN.md section 2, for
+    // intervals starting anywhere (so many wrap past ±π), including the exact ends ±π, 0.
+    #[test]
+    fn exact_integrals_match_quadrature() {
+        let starts = [
+            -PI,
+            -3.0,
+            -2.0,
+            -PI / 2.0,
+            -0.3,
+            0.0,
+            0.4,
+            PI / 2.0,
+            2.5,
+            3.1,
+            PI,
+        ];
+        for eps in [0.0, 1e-7, 0.3, 0.8, 0.99, 0.999] {
+            for &psi1 in &starts {
+                let j = exact_half_circle(eps, psi1.cos(), psi1.sin());
+                let r02 = reference(eps, psi1, |p| p.cos() * p.cos());
+                let r11 = reference(eps, psi1, |p| p.sin() * p.cos());
+                let r20 = reference(eps, psi1, |p| p.sin() * p.sin());
+                // J11 can vanish by symmetry: judge it on the scale of J02 + J20.
+                let scale = r02 + r20;
+                assert!(
+                    (j.j02 - r02).abs() < 1e-12 * r02,
+                    "eps {eps} psi1 {psi1}: J02"
+                );
+                assert!(
+                    (j.j20 - r20).abs() < 1e-12 * r20,
+                    "eps {eps} psi1 {psi1}: J20"
+                );
+                assert!(
+                    (j.j11 - r11).abs() < 1e-12 * scale,
+                    "eps {eps} psi1 {psi1}: J11"
+                );
+            }
+        }
+    }
 }
