@@ -47,6 +47,9 @@ pub struct Finite {
     last: Option<Direction2>,
     /// Linear solves (factorisations) the last evaluation needed.
     last_solves: usize,
+    /// Whether the stored cavitated set is a warm start (false before the first success,
+    /// after a failure or a reset).
+    warm: bool,
     /// Meshes, warm start and buffers, boxed so that a `Film` stays small.
     inner: Box<Inner>,
 }
@@ -87,6 +90,7 @@ impl TryFrom<FiniteState> for Finite {
             model.inner.pressure = state.pressure_pa;
             model.inner.cavitated = state.cavitated;
             model.last = state.last;
+            model.warm = state.last.is_some();
         }
         Ok(model)
     }
@@ -163,6 +167,7 @@ impl Finite {
             options,
             last: None,
             last_solves: 0,
+            warm: false,
             inner: Box::new(Inner {
                 theta,
                 axial,
@@ -198,9 +203,9 @@ impl Finite {
         self.last_solves
     }
 
-    /// Forgets the warm start (the next evaluation starts from the unconstrained solution).
+    /// Forgets the warm start: the next Reynolds solve starts from the short-bearing guess.
     pub fn reset_warm_start(&mut self) {
-        self.inner.cavitated.fill(false);
+        self.warm = false;
     }
 
     /// Largest relative violation of the complementarity conditions by the last solution
@@ -263,6 +268,14 @@ impl Finite {
         self.inner
             .coef
             .fill(&self.inner.theta, &self.inner.axial, &frame);
+        if !self.warm && self.options.cavitation == Cavitation::Reynolds {
+            // Cold start: guess the short-bearing cavitated set (columns with no converging
+            // source, β ≤ 0); far closer than the unconstrained solution's, fewer iterations.
+            let m = self.inner.axial.m;
+            for (c, flag) in self.inner.cavitated.iter_mut().enumerate() {
+                *flag = self.inner.coef.beta[c / m] <= 0.0;
+            }
+        }
         let result = match self.options.cavitation {
             Cavitation::Reynolds => complementarity::solve_reynolds(
                 &mut self.inner.ws,
@@ -296,6 +309,7 @@ impl Finite {
             return Err(error);
         }
         self.last = Some(dir);
+        self.warm = true;
         let state = field::State {
             geometry: &self.geometry,
             mesh: &self.inner.theta,
