@@ -1,11 +1,15 @@
 //! Lubricated-joint co-simulation toolkit.
 //!
 //! * [`physics`]: hydrodynamic film-force models of a journal bearing (no FFI).
+//! * [`fmi2`]: the FMI 2.0 co-simulation export layer (all FFI lives there).
+//! * [`fmus`]: the FMUs (JournalBearing), thin declarations on the layer.
 //! * [`mechanism`]: the slider–crank with a lubricated piston-pin joint, its stiff integrator and
 //!   the monolithic simulation used as the co-simulation reference.
 //!
 //! Conventions (frames, signs, units) are those of `shared/DESIGN.md` section 1: SI units
 //! everywhere, force = force of the film on the journal, `K = -dF/de`, `C = -dF/dv`.
 
+pub mod fmi2;
+pub mod fmus;
 pub mod mechanism;
 pub mod physics;

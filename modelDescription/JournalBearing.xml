@@ -1,0 +1,241 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Generated from the variable table in src/fmus by `cargo xtask xml`; do not edit. -->
+<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="JournalBearing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="Pa.s">
+      <BaseUnit kg="1" m="-1" s="-1"/>
+    </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="FilmModel" description="Film-force model (DESIGN.md section 2)">
+      <Enumeration>
+        <Item name="sommerfeld" value="1" description="Short bearing, full film"/>
+        <Item name="gumbel" value="2" description="Short bearing, half film fixed opposite the minimum film"/>
+        <Item name="dynamic" value="3" description="Short bearing, half film where the pressure is positive (the paper&apos;s model)"/>
+        <Item name="finite" value="4" description="Finite-volume solution of the Reynolds equation"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Quadrature" description="How the dynamic model integrates over the positive-pressure zone">
+      <Enumeration>
+        <Item name="exact" value="1" description="Closed-form integrals"/>
+        <Item name="rectangle" value="2" description="Rectangle rule with quadrature_points points (the paper&apos;s method)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Cavitation" description="Cavitation treatment of the finite model">
+      <Enumeration>
+        <Item name="reynolds" value="1" description="p &gt;= 0 complementarity (Swift-Stieber / Reynolds condition)"/>
+        <Item name="clip" value="2" description="Linear solve, then negative pressures set to zero"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialization, reset, state save/restore"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard (e.g. film collapse in fmi2DoStep)"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (wrong state, bad argument, bad parameter)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (internal failure)"/>
+    <Category name="logAll" description="Enables every category"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="0.1" tolerance="1e-6" stepSize="1e-5"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="D" valueReference="1" description="Journal diameter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="L" valueReference="2" description="Bearing length" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="c" valueReference="3" description="Radial clearance" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="2e-5"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="mu" valueReference="4" description="Dynamic viscosity of the lubricant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa.s" start="0.0117"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="model" valueReference="5" description="Film-force model" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="FilmModel" start="3"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="quadrature" valueReference="6" description="Integration of the dynamic model" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Quadrature" start="1"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="quadrature_points" valueReference="7" description="Points of the rectangle rule (quadrature = rectangle)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="100"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="n_theta" valueReference="8" description="Finite model: cells around the circumference" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="30"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="n_z" valueReference="9" description="Finite model: cells along the axis" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="30"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="cavitation" valueReference="10" description="Finite model: cavitation treatment" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Cavitation" start="1"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="e_x" valueReference="20" description="Journal centre minus bearing centre, X (bearing frame)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="e_y" valueReference="21" description="Journal centre minus bearing centre, Y (bearing frame)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="v_x" valueReference="22" description="de_x/dt" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="v_y" valueReference="23" description="de_y/dt" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="omega" valueReference="24" description="Journal angular velocity relative to the bearing, counter-clockwise positive" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="F_x" valueReference="40" description="Force of the film on the journal, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="F_y" valueReference="41" description="Force of the film on the journal, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="eps" valueReference="42" description="Eccentricity ratio |e|/c" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="h_min" valueReference="43" description="Minimum film thickness c(1 - eps)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="p_max" valueReference="44" description="Largest film pressure (gauge)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="theta_1" valueReference="45" description="Start of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="theta_2" valueReference="46" description="End of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="K_xx" valueReference="47" description="Stiffness -dF_x/de_x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="K_xy" valueReference="48" description="Stiffness -dF_x/de_y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="K_yx" valueReference="49" description="Stiffness -dF_y/de_x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="K_yy" valueReference="50" description="Stiffness -dF_y/de_y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="C_xx" valueReference="51" description="Damping -dF_x/dv_x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.s/m"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="C_xy" valueReference="52" description="Damping -dF_x/dv_y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.s/m"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="C_yx" valueReference="53" description="Damping -dF_y/dv_x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.s/m"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="C_yy" valueReference="54" description="Damping -dF_y/dv_y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.s/m"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="friction_torque" valueReference="55" description="Viscous torque of the film on the journal about its axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="power_loss" valueReference="56" description="Power dissipated in the film by shear" causality="output" variability="continuous" initial="calculated">
+      <Real unit="W"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="16" dependencies="11 12 13 14 15"/>
+      <Unknown index="17" dependencies="11 12 13 14 15"/>
+      <Unknown index="18" dependencies="11 12"/>
+      <Unknown index="19" dependencies="11 12"/>
+      <Unknown index="20" dependencies="11 12 13 14 15"/>
+      <Unknown index="21" dependencies="11 12 13 14 15"/>
+      <Unknown index="22" dependencies="11 12 13 14 15"/>
+      <Unknown index="23" dependencies="11 12 13 14 15"/>
+      <Unknown index="24" dependencies="11 12 13 14 15"/>
+      <Unknown index="25" dependencies="11 12 13 14 15"/>
+      <Unknown index="26" dependencies="11 12 13 14 15"/>
+      <Unknown index="27" dependencies="11 12 13 14 15"/>
+      <Unknown index="28" dependencies="11 12 13 14 15"/>
+      <Unknown index="29" dependencies="11 12 13 14 15"/>
+      <Unknown index="30" dependencies="11 12 13 14 15"/>
+      <Unknown index="31" dependencies="11 12 13 14 15"/>
+      <Unknown index="32" dependencies="11 12 13 14 15"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

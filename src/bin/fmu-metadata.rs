@@ -1,0 +1,39 @@
+//! Prints the generated metadata of the FMUs this crate exports (used by `cargo xtask`).
+//!
+//! ```text
+//! fmu-metadata list                   model identifiers, one per line
+//! fmu-metadata xml  <modelIdentifier> modelDescription.xml
+//! fmu-metadata html <modelIdentifier> documentation/index.html
+//! ```
+
+use lubejoint::fmi2::xml;
+use lubejoint::fmus::{find_by_identifier, REGISTRY};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    match args.as_slice() {
+        ["list"] => {
+            for entry in REGISTRY {
+                println!("{}", entry.info.model_identifier);
+            }
+        }
+        [kind @ ("xml" | "html"), identifier] => {
+            let Some(info) = find_by_identifier(identifier) else {
+                eprintln!("fmu-metadata: no FMU with modelIdentifier '{identifier}'");
+                return ExitCode::FAILURE;
+            };
+            if *kind == "xml" {
+                print!("{}", xml::model_description(info));
+            } else {
+                print!("{}", xml::documentation(info));
+            }
+        }
+        _ => {
+            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> | html <modelIdentifier>");
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,413 @@
+//! The FMI 2.0 co-simulation C ABI. This module tree is the only place with raw pointers: each
+//! function checks its pointers, turns them into references and slices, and calls the safe
+//! [`Instance`]. No panic crosses the ABI: every entry runs under `catch_unwind`.
+//!
+//! Safety contract (the standard's): a non-NULL `fmi2Component` is one returned by
+//! fmi2Instantiate and not yet freed, used by one thread at a time; array arguments hold the
+//! stated number of elements. A NULL where a pointer is required gives fmi2Error.
+#![allow(non_snake_case)] // the exported names are fixed by the standard
+
+mod state;
+mod values;
+
+use super::instance::{panic_message, Instance, Status, INSTANCE_MAGIC, STATUS_READABLE};
+use super::logging::{Level, Logger};
+use super::resource::parse_resource_location;
+use crate::fmus::REGISTRY;
+use fmi_sys::fmi2::*;
+use std::ffi::{c_char, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+fn to_c(status: Status) -> fmi2Status {
+    match status {
+        Status::Ok => fmi2Status_fmi2OK,
+        Status::Warning => fmi2Status_fmi2Warning,
+        Status::Discard => fmi2Status_fmi2Discard,
+        Status::Error => fmi2Status_fmi2Error,
+        Status::Fatal => fmi2Status_fmi2Fatal,
+    }
+}
+
+/// Runs `f` on the instance behind `c`. NULL or a pointer without our magic (freed or foreign)
+/// is answered with fmi2Error and nothing logged, since there is no logger to log with. A panic
+/// escaping the safe layer means its bookkeeping may be broken: the instance becomes Fatal.
+fn with_instance(
+    c: fmi2Component,
+    func: &str,
+    f: impl FnOnce(&mut Instance) -> Status,
+) -> fmi2Status {
+    let instance = c as *mut Instance;
+    // SAFETY: by the contract above `c` is NULL or a live instance; the magic check below is
+    // a best-effort guard against stale pointers, not a guarantee.
+    if instance.is_null() || unsafe { (*instance).magic } != INSTANCE_MAGIC {
+        return fmi2Status_fmi2Error;
+    }
+    // SAFETY: live instance, exclusively used by this thread for the duration of the call.
+    match catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *instance }))) {
+        Ok(status) => to_c(status),
+        Err(payload) => {
+            let message = format!("internal panic: {}", panic_message(payload.as_ref()));
+            // SAFETY: as above; the closure that held the reference has ended.
+            let instance = unsafe { &mut *instance };
+            let _ = catch_unwind(AssertUnwindSafe(|| instance.fatal(func, &message)));
+            fmi2Status_fmi2Fatal
+        }
+    }
+}
+
+/// `ptr[..n]`, the empty slice when `n == 0` (NULL allowed then), None for NULL otherwise.
+///
+/// # Safety
+/// A non-NULL `ptr` must point to `n` initialised, aligned elements that stay valid and
+/// unaliased for `'a`.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        return Some(&[]);
+    }
+    if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return None;
+    }
+    // SAFETY: the caller's contract.
+    Some(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// Mutable counterpart of [`slice`].
+///
+/// # Safety
+/// As for [`slice`], and nothing else may access the elements during `'a`.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        return Some(&mut []);
+    }
+    if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return None;
+    }
+    // SAFETY: the caller's contract.
+    Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// A C string argument as UTF-8, None for NULL or invalid UTF-8.
+///
+/// # Safety
+/// A non-NULL `ptr` must point to a NUL-terminated string valid for `'a`.
+unsafe fn c_str<'a>(ptr: *const c_char) -> Option<&'a str> {
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: the caller's contract.
+    unsafe { CStr::from_ptr(ptr) }.to_str().ok()
+}
+
+fn null_argument(instance: &mut Instance, func: &str, argument: &str) -> Status {
+    instance.fail(
+        func,
+        &format!("argument {argument} is NULL (or its length is invalid)"),
+    )
+}
+
+// -------------------------------------------------------------------- inquiry
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+// -------------------------------------------------------------------- life cycle
+
+/// # Safety
+/// String arguments are NULL or NUL-terminated; `functions` is NULL or points to a valid
+/// callback struct (copied here, so it need not outlive the call).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let instantiate = || -> fmi2Component {
+        if functions.is_null() {
+            return std::ptr::null_mut(); // no logger to say why
+        }
+        // SAFETY: non-NULL and valid by the contract above; copied, not kept.
+        let functions = unsafe { *functions };
+        // SAFETY: contract above.
+        let name = unsafe { c_str(instanceName) };
+        let logger_name = CString::new(name.unwrap_or("?")).unwrap_or_default();
+        let logger = Logger::new(
+            functions.logger,
+            functions.componentEnvironment,
+            logger_name,
+            loggingOn != 0,
+        );
+        let fail = |message: &str| {
+            logger.log(Level::Error, &format!("fmi2Instantiate: {message}"));
+            std::ptr::null_mut()
+        };
+        if name.is_none() {
+            return fail("instanceName is NULL or not UTF-8");
+        }
+        if fmuType != fmi2Type_fmi2CoSimulation {
+            return fail("only fmi2CoSimulation is supported (this FMU has no Model Exchange)");
+        }
+        // SAFETY: contract above.
+        let Some(guid) = (unsafe { c_str(fmuGUID) }) else {
+            return fail("fmuGUID is NULL or not UTF-8");
+        };
+        let Some(entry) = REGISTRY.iter().find(|entry| entry.info.guid == guid) else {
+            let known: Vec<_> = REGISTRY
+                .iter()
+                .map(|e| format!("{} {}", e.info.model_identifier, e.info.guid))
+                .collect();
+            return fail(&format!(
+                "GUID {guid} does not match this binary's FMUs ({}); was modelDescription.xml \
+                 built with a different binary?",
+                known.join(", ")
+            ));
+        };
+        // SAFETY: contract above.
+        let location = unsafe { c_str(fmuResourceLocation) };
+        let resource_dir = match location.map(parse_resource_location) {
+            None => None,
+            Some(Ok(dir)) => Some(dir),
+            Some(Err(message)) => {
+                // The models read no resources, so a location we cannot use is not fatal.
+                logger.log(
+                    Level::Warning,
+                    &format!("fmi2Instantiate: {message}; ignored"),
+                );
+                None
+            }
+        };
+        let instance = Instance::new((entry.create)(), logger, loggingOn != 0, resource_dir);
+        instance.event(&format!(
+            "instantiated {} (resources: {:?})",
+            entry.info.model_identifier,
+            instance.resource_dir()
+        ));
+        Box::into_raw(Box::new(instance)) as fmi2Component
+    };
+    catch_unwind(AssertUnwindSafe(instantiate)).unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` is NULL or a live instance; it must not be used afterwards.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    let instance = c as *mut Instance;
+    // SAFETY: see `with_instance`.
+    if instance.is_null() || unsafe { (*instance).magic } != INSTANCE_MAGIC {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: created by Box::into_raw in fmi2Instantiate; the caller gives it up now.
+        let mut instance = unsafe { Box::from_raw(instance) };
+        instance.free_all_states();
+        instance.magic = 0;
+    }));
+}
+
+/// # Safety
+/// `categories` holds `nCategories` NUL-terminated strings.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2SetDebugLogging";
+    with_instance(c, F, |instance| {
+        // SAFETY: contract above.
+        let Some(pointers) = (unsafe { slice(categories, nCategories) }) else {
+            return null_argument(instance, F, "categories");
+        };
+        let mut names = Vec::with_capacity(pointers.len());
+        for &pointer in pointers {
+            // SAFETY: contract above.
+            match unsafe { c_str(pointer) } {
+                Some(name) => names.push(name),
+                None => return instance.fail(F, "a category is NULL or not UTF-8"),
+            }
+        }
+        instance.set_debug_logging(loggingOn != 0, &names)
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    with_instance(c, "fmi2SetupExperiment", |instance| {
+        instance.setup_experiment(
+            (toleranceDefined != 0).then_some(tolerance),
+            startTime,
+            (stopTimeDefined != 0).then_some(stopTime),
+        )
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_instance(
+        c,
+        "fmi2EnterInitializationMode",
+        Instance::enter_initialization_mode,
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_instance(
+        c,
+        "fmi2ExitInitializationMode",
+        Instance::exit_initialization_mode,
+    )
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    with_instance(c, "fmi2Terminate", Instance::terminate)
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    with_instance(c, "fmi2Reset", Instance::reset)
+}
+
+// -------------------------------------------------------------------- stepping and status
+
+#[no_mangle]
+pub extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    with_instance(c, "fmi2DoStep", |instance| {
+        instance.do_step(currentCommunicationPoint, communicationStepSize)
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    const F: &str = "fmi2CancelStep";
+    with_instance(c, F, |instance| {
+        instance.fail(
+            F,
+            "no asynchronous step in progress (this FMU never returns fmi2Pending)",
+        )
+    })
+}
+
+/// Checks the state for a fmi2GetXXXStatus call and answers "unsupported kind".
+fn unsupported_status(instance: &mut Instance, func: &str, kind: fmi2StatusKind) -> Status {
+    if let Err(status) = instance.require(func, STATUS_READABLE) {
+        return status;
+    }
+    let message = format!(
+        "status kind {kind} is not available (this FMU steps synchronously: no pending status)"
+    );
+    instance.fail(func, &message)
+}
+
+/// # Safety
+/// `value` is NULL or valid for writing.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2Status,
+) -> fmi2Status {
+    const F: &str = "fmi2GetStatus";
+    with_instance(c, F, |instance| unsupported_status(instance, F, s))
+}
+
+/// # Safety
+/// `value` is NULL or valid for writing.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetRealStatus";
+    with_instance(c, F, |instance| {
+        if s != fmi2StatusKind_fmi2LastSuccessfulTime {
+            return unsupported_status(instance, F, s);
+        }
+        if value.is_null() {
+            return null_argument(instance, F, "value");
+        }
+        match instance.last_successful_time(F) {
+            Ok(time) => {
+                // SAFETY: non-NULL, valid for writing by the contract above.
+                unsafe { *value = time };
+                Status::Ok
+            }
+            Err(status) => status,
+        }
+    })
+}
+
+/// # Safety
+/// `value` is NULL or valid for writing.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    const F: &str = "fmi2GetIntegerStatus";
+    with_instance(c, F, |instance| unsupported_status(instance, F, s))
+}
+
+/// # Safety
+/// `value` is NULL or valid for writing.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: &str = "fmi2GetBooleanStatus";
+    with_instance(c, F, |instance| {
+        if s != fmi2StatusKind_fmi2Terminated {
+            return unsupported_status(instance, F, s);
+        }
+        if let Err(status) = instance.require(F, STATUS_READABLE) {
+            return status;
+        }
+        if value.is_null() {
+            return null_argument(instance, F, "value");
+        }
+        // The slave never asks to end the simulation.
+        // SAFETY: non-NULL, valid for writing by the contract above.
+        unsafe { *value = 0 };
+        Status::Ok
+    })
+}
+
+/// # Safety
+/// `value` is NULL or valid for writing.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    const F: &str = "fmi2GetStringStatus";
+    with_instance(c, F, |instance| unsupported_status(instance, F, s))
+}

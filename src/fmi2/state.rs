@@ -1,0 +1,170 @@
+//! FMU states: fmi2GetFMUstate/SetFMUstate/FreeFMUstate and their serialized form.
+//!
+//! A state is a deep copy of the model (so a Finite model's warm start travels with it) plus
+//! the instance's clock and state-machine phase, so restoring a state taken before an error is
+//! the recovery the standard describes. States are owned by the instance that made them; the
+//! instance remembers their addresses and rejects any other pointer.
+
+use super::instance::{Clock, Instance, Phase, Status, NOT_FATAL};
+use super::model::ModelObject;
+use serde::{Deserialize, Serialize};
+
+pub struct SavedState {
+    model: Box<dyn ModelObject>,
+    phase: Phase,
+    clock: Clock,
+}
+
+/// Byte layout of a serialized state (postcard). `format` changes whenever this struct or a
+/// model's serialized fields change meaning.
+#[derive(Serialize, Deserialize)]
+struct Wire {
+    magic: [u8; 4],
+    format: u16,
+    guid: String,
+    phase: Phase,
+    clock: Clock,
+    model: Vec<u8>,
+}
+
+const WIRE_MAGIC: [u8; 4] = *b"LJst";
+const WIRE_FORMAT: u16 = 1;
+
+impl Instance {
+    fn snapshot(&self) -> SavedState {
+        SavedState {
+            model: self.model.clone_box(),
+            phase: self.phase,
+            clock: self.clock,
+        }
+    }
+
+    /// Registers a new state and returns its address (handed to the master as fmi2FMUstate).
+    fn adopt(&mut self, state: SavedState) -> usize {
+        let address = Box::into_raw(Box::new(state)) as usize;
+        self.states.insert(address);
+        address
+    }
+
+    /// The state at `address`, if this instance created it and has not freed it.
+    fn state_mut(&mut self, func: &str, address: usize) -> Result<&mut SavedState, Status> {
+        if !self.states.contains(&address) {
+            let message = format!(
+                "FMU state {address:#x} was not created by this instance (or was already freed)"
+            );
+            return Err(self.fail(func, &message));
+        }
+        // SAFETY: `address` came from Box::into_raw in `adopt` and is removed from `states`
+        // before it is freed, so it points to a live SavedState owned by this instance.
+        Ok(unsafe { &mut *(address as *mut SavedState) })
+    }
+
+    /// fmi2GetFMUstate: `existing` = 0 asks for a new state, else the state to overwrite.
+    pub fn get_state(&mut self, existing: usize) -> Result<usize, Status> {
+        const F: &str = "fmi2GetFMUstate";
+        self.require(F, NOT_FATAL)?;
+        let snapshot = self.snapshot();
+        if existing == 0 {
+            return Ok(self.adopt(snapshot));
+        }
+        *self.state_mut(F, existing)? = snapshot;
+        Ok(existing)
+    }
+
+    pub fn set_state(&mut self, address: usize) -> Status {
+        const F: &str = "fmi2SetFMUstate";
+        if let Err(status) = self.require(F, NOT_FATAL) {
+            return status;
+        }
+        let (model, phase, clock) = match self.state_mut(F, address) {
+            Ok(state) => (state.model.clone_box(), state.phase, state.clock),
+            Err(status) => return status,
+        };
+        self.model = model;
+        self.phase = phase;
+        self.clock = clock;
+        self.event(&format!("restored FMU state (t = {})", clock.time_s));
+        Status::Ok
+    }
+
+    pub fn free_state(&mut self, address: usize) -> Status {
+        const F: &str = "fmi2FreeFMUstate";
+        if address == 0 {
+            return Status::Ok; // freeing NULL is a no-op, as with free()
+        }
+        if let Err(status) = self.state_mut(F, address) {
+            return status;
+        }
+        self.states.remove(&address);
+        // SAFETY: see `state_mut`; the address is no longer registered, so this is the only free.
+        drop(unsafe { Box::from_raw(address as *mut SavedState) });
+        Status::Ok
+    }
+
+    /// Frees every state still alive (fmi2FreeInstance: the master can no longer use them).
+    pub fn free_all_states(&mut self) {
+        for address in std::mem::take(&mut self.states) {
+            // SAFETY: see `state_mut`.
+            drop(unsafe { Box::from_raw(address as *mut SavedState) });
+        }
+    }
+
+    pub fn serialize_state(&mut self, func: &str, address: usize) -> Result<Vec<u8>, Status> {
+        self.require(func, NOT_FATAL)?;
+        let guid = self.info().guid.to_owned();
+        let state = self.state_mut(func, address)?;
+        let wire = state.model.to_bytes().map(|model| Wire {
+            magic: WIRE_MAGIC,
+            format: WIRE_FORMAT,
+            guid,
+            phase: state.phase,
+            clock: state.clock,
+            model,
+        });
+        match wire.and_then(|w| postcard::to_stdvec(&w).map_err(|e| e.to_string())) {
+            Ok(bytes) => Ok(bytes),
+            Err(message) => Err(self.fail(func, &message)),
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate: `existing` as in [`Instance::get_state`].
+    pub fn deserialize_state(&mut self, bytes: &[u8], existing: usize) -> Result<usize, Status> {
+        const F: &str = "fmi2DeSerializeFMUstate";
+        self.require(F, NOT_FATAL)?;
+        let state = match self.decode(bytes) {
+            Ok(state) => state,
+            Err(message) => return Err(self.fail(F, &message)),
+        };
+        if existing == 0 {
+            return Ok(self.adopt(state));
+        }
+        *self.state_mut(F, existing)? = state;
+        Ok(existing)
+    }
+
+    fn decode(&self, bytes: &[u8]) -> Result<SavedState, String> {
+        let wire: Wire = postcard::from_bytes(bytes)
+            .map_err(|e| format!("not a serialized FMU state of this FMU: {e}"))?;
+        if wire.magic != WIRE_MAGIC || wire.format != WIRE_FORMAT {
+            return Err(format!(
+                "serialized FMU state has format {:?}/{}, expected {WIRE_MAGIC:?}/{WIRE_FORMAT}",
+                wire.magic, wire.format
+            ));
+        }
+        if wire.guid != self.info().guid {
+            return Err(format!(
+                "serialized FMU state belongs to GUID {}, this instance is {}",
+                wire.guid,
+                self.info().guid
+            ));
+        }
+        if wire.phase == Phase::Fatal {
+            return Err("serialized FMU state is in state Fatal".into());
+        }
+        Ok(SavedState {
+            model: self.model.decode_same_type(&wire.model)?,
+            phase: wire.phase,
+            clock: wire.clock,
+        })
+    }
+}

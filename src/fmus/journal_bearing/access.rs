@@ -1,0 +1,183 @@
+//! The FMI side of JournalBearing: variable access, initialization, step, derivatives.
+
+use super::variables::*;
+use super::{Evaluation, Failure, JournalBearing};
+use crate::fmi2::{CoSimModel, ModelInfo, StepError, ValueRef};
+
+impl CoSimModel for JournalBearing {
+    const INFO: &'static ModelInfo = &INFO;
+
+    fn get_real(&mut self, vr: ValueRef) -> Result<f64, String> {
+        let p = &self.parameters;
+        let value = match vr {
+            D => p.diameter_m,
+            L => p.length_m,
+            C => p.clearance_m,
+            MU => p.viscosity_pa_s,
+            E_X => self.e_m[0],
+            E_Y => self.e_m[1],
+            V_X => self.v_m_s[0],
+            V_Y => self.v_m_s[1],
+            OMEGA => self.omega_rad_s,
+            K_XX | K_XY | K_YX | K_YY | C_XX | C_XY | C_YX | C_YY => {
+                let (_, coefficients) = self.linearized().map_err(Failure::message)?;
+                let (k, c) = (coefficients.stiffness_n_m, coefficients.damping_n_s_m);
+                match vr {
+                    K_XX => k[(0, 0)],
+                    K_XY => k[(0, 1)],
+                    K_YX => k[(1, 0)],
+                    K_YY => k[(1, 1)],
+                    C_XX => c[(0, 0)],
+                    C_XY => c[(0, 1)],
+                    C_YX => c[(1, 0)],
+                    _ => c[(1, 1)],
+                }
+            }
+            _ => {
+                let output = self.output().map_err(Failure::message)?;
+                match vr {
+                    F_X => output.force_n.x,
+                    F_Y => output.force_n.y,
+                    EPS => output.eps,
+                    H_MIN => output.h_min_m,
+                    P_MAX => output.p_max_pa,
+                    THETA_1 => output.theta_1_rad,
+                    THETA_2 => output.theta_2_rad,
+                    FRICTION_TORQUE => output.friction_torque_n_m,
+                    POWER_LOSS => output.power_loss_w,
+                    _ => return Err(format!("no real variable has value reference {vr}")),
+                }
+            }
+        };
+        Ok(value)
+    }
+
+    fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String> {
+        let p = &mut self.parameters;
+        let slot = match vr {
+            D => &mut p.diameter_m,
+            L => &mut p.length_m,
+            C => &mut p.clearance_m,
+            MU => &mut p.viscosity_pa_s,
+            E_X => &mut self.e_m[0],
+            E_Y => &mut self.e_m[1],
+            V_X => &mut self.v_m_s[0],
+            V_Y => &mut self.v_m_s[1],
+            OMEGA => &mut self.omega_rad_s,
+            _ => return Err(format!("real value reference {vr} cannot be set")),
+        };
+        *slot = value;
+        self.invalidate(vr);
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String> {
+        let p = &self.parameters;
+        Ok(match vr {
+            MODEL => p.model,
+            QUADRATURE => p.quadrature,
+            QUADRATURE_POINTS => p.quadrature_points,
+            N_THETA => p.n_theta,
+            N_Z => p.n_z,
+            CAVITATION => p.cavitation,
+            _ => return Err(format!("no integer variable has value reference {vr}")),
+        })
+    }
+
+    fn set_integer(&mut self, vr: ValueRef, value: i32) -> Result<(), String> {
+        let p = &mut self.parameters;
+        let slot = match vr {
+            MODEL => &mut p.model,
+            QUADRATURE => &mut p.quadrature,
+            QUADRATURE_POINTS => &mut p.quadrature_points,
+            N_THETA => &mut p.n_theta,
+            N_Z => &mut p.n_z,
+            CAVITATION => &mut p.cavitation,
+            _ => return Err(format!("integer value reference {vr} cannot be set")),
+        };
+        *slot = value;
+        self.invalidate(vr);
+        Ok(())
+    }
+
+    /// Builds the film model, which validates every parameter.
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.film().map(|_| ()).map_err(Failure::message)
+    }
+
+    /// Algebraic model: nothing to integrate; evaluating at the step's inputs reports a film
+    /// collapse or a bad input here, as fmi2Discard, rather than at the next read.
+    fn do_step(&mut self, _time_s: f64, _step_s: f64) -> Result<(), StepError> {
+        match self.output() {
+            Ok(_) => Ok(()),
+            Err(Failure::Film(message)) => Err(StepError::Discard(message)),
+            Err(Failure::Parameter(message)) => Err(StepError::Error(message)),
+        }
+    }
+
+    /// dF = -K de - C dv + (dF/domega) domega; d eps = e·de / (|e| c); d h_min = -c d eps.
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[ValueRef],
+        knowns: &[ValueRef],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let (_, coefficients) = self.linearized().map_err(Failure::message)?;
+        let clearance_m = self.parameters.clearance_m;
+        let mut de = [0.0; 2];
+        let mut dv = [0.0; 2];
+        let mut domega = 0.0;
+        for (&vr, &d) in knowns.iter().zip(seed) {
+            match vr {
+                E_X => de[0] += d,
+                E_Y => de[1] += d,
+                V_X => dv[0] += d,
+                V_Y => dv[1] += d,
+                _ => domega += d,
+            }
+        }
+        let (k, c, w) = (
+            coefficients.stiffness_n_m,
+            coefficients.damping_n_s_m,
+            coefficients.force_per_omega_n_s,
+        );
+        let df = |i: usize| {
+            -(k[(i, 0)] * de[0] + k[(i, 1)] * de[1]) - (c[(i, 0)] * dv[0] + c[(i, 1)] * dv[1])
+                + w[i] * domega
+        };
+        let e_norm = self.e_m[0].hypot(self.e_m[1]);
+        let deps = || {
+            if e_norm > 0.0 {
+                Ok((self.e_m[0] * de[0] + self.e_m[1] * de[1]) / (e_norm * clearance_m))
+            } else {
+                Err("eps = |e|/c is not differentiable at e = 0".to_string())
+            }
+        };
+        for (slot, &vr) in out.iter_mut().zip(unknowns) {
+            *slot = match vr {
+                F_X => df(0),
+                F_Y => df(1),
+                EPS => deps()?,
+                H_MIN => -clearance_m * deps()?,
+                _ => {
+                    let name = super::variable(vr).name;
+                    return Err(format!(
+                        "the derivative of {name} is not available (only F_x, F_y, eps, h_min)"
+                    ));
+                }
+            };
+        }
+        Ok(())
+    }
+}
+
+impl JournalBearing {
+    /// A parameter change rebuilds the film; an input change only re-evaluates it.
+    fn invalidate(&mut self, vr: ValueRef) {
+        if !INPUTS.contains(&vr) {
+            self.film = None;
+        }
+        self.evaluation = Evaluation::Stale;
+    }
+}

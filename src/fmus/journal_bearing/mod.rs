@@ -1,0 +1,284 @@
+//! The JournalBearing FMU: a thin [`CoSimModel`] over [`Film`].
+//!
+//! Evaluation is lazy: setting an input only marks the outputs stale; the film is evaluated
+//! when an output is read, when fmi2DoStep runs (so a collapse is reported as fmi2Discard at
+//! the step), or when a directional derivative is asked for. Plain outputs use
+//! `FilmModel::evaluate`; K, C and the derivatives use `evaluate_linearized`, so a master that
+//! reads only F does not pay for the linearisation.
+
+mod access;
+pub mod variables;
+
+use crate::fmi2::{CoSimModel, ValueRef, VarType, Variable};
+use crate::physics::{
+    BearingGeometry, Cavitation, Film, FilmCoefficients, FilmError, FilmModel, FilmOutput,
+    FilmSpec, FiniteOptions, Kinematics, Quadrature,
+};
+use serde::{Deserialize, Serialize};
+use variables::*;
+
+/// Parameter values as set through the FMI (validated at exit of initialization).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Parameters {
+    diameter_m: f64,
+    length_m: f64,
+    clearance_m: f64,
+    viscosity_pa_s: f64,
+    model: i32,
+    quadrature: i32,
+    quadrature_points: i32,
+    n_theta: i32,
+    n_z: i32,
+    cavitation: i32,
+}
+
+/// The film evaluated at the current inputs, if it has been since they last changed.
+#[derive(Debug, Clone, Default)]
+enum Evaluation {
+    #[default]
+    Stale,
+    Output(Result<FilmOutput, String>),
+    Linearized(Result<(FilmOutput, FilmCoefficients), String>),
+}
+
+/// Why the outputs cannot be computed.
+enum Failure {
+    /// Bad parameters: not recoverable by other inputs.
+    Parameter(String),
+    /// These inputs have no film (collapse, non-finite) or the model failed on them.
+    Film(String),
+}
+
+impl Failure {
+    fn message(self) -> String {
+        match self {
+            Failure::Parameter(m) | Failure::Film(m) => m,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct JournalBearing {
+    parameters: Parameters,
+    e_m: [f64; 2],
+    v_m_s: [f64; 2],
+    omega_rad_s: f64,
+    /// Built from the parameters on first use and kept (the Finite model's warm start).
+    film: Option<Film>,
+    /// Not serialized: recomputed on demand after deserialization.
+    #[serde(skip)]
+    evaluation: Evaluation,
+}
+
+impl Default for JournalBearing {
+    /// Every parameter and input at its start value in the variable table.
+    fn default() -> Self {
+        let mut model = Self {
+            parameters: Parameters {
+                diameter_m: 0.0,
+                length_m: 0.0,
+                clearance_m: 0.0,
+                viscosity_pa_s: 0.0,
+                model: 0,
+                quadrature: 0,
+                quadrature_points: 0,
+                n_theta: 0,
+                n_z: 0,
+                cavitation: 0,
+            },
+            e_m: [0.0; 2],
+            v_m_s: [0.0; 2],
+            omega_rad_s: 0.0,
+            film: None,
+            evaluation: Evaluation::Stale,
+        };
+        for variable in VARIABLES {
+            let written = match variable.ty {
+                VarType::Real { start: Some(v), .. } => model.set_real(variable.vr, v),
+                VarType::Integer { start: Some(v) } => model.set_integer(variable.vr, v),
+                VarType::Enumeration { start: Some(v), .. } => model.set_integer(variable.vr, v),
+                _ => Ok(()),
+            };
+            debug_assert!(written.is_ok(), "start value of {}", variable.name);
+        }
+        model
+    }
+}
+
+fn count(name: &str, value: i32) -> Result<usize, String> {
+    usize::try_from(value)
+        .ok()
+        .filter(|&n| n > 0)
+        .ok_or_else(|| format!("parameter {name} = {value} is invalid: must be > 0"))
+}
+
+fn enum_item(name: &str, vr: ValueRef, value: i32) -> Result<(), String> {
+    let variable = variable(vr);
+    match variable.ty {
+        VarType::Enumeration { declared, .. } if declared.item(value).is_none() => {
+            let items: Vec<_> = declared
+                .items
+                .iter()
+                .map(|i| format!("{} = {}", i.value, i.name))
+                .collect();
+            Err(format!(
+                "parameter {name} = {value} is invalid: must be one of {}",
+                items.join(", ")
+            ))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn variable(vr: ValueRef) -> &'static Variable {
+    VARIABLES
+        .iter()
+        .find(|v| v.vr == vr)
+        .expect("value reference from the table")
+}
+
+impl Parameters {
+    fn geometry(&self) -> BearingGeometry {
+        BearingGeometry {
+            diameter_m: self.diameter_m,
+            length_m: self.length_m,
+            clearance_m: self.clearance_m,
+            viscosity_pa_s: self.viscosity_pa_s,
+        }
+    }
+
+    /// The film spec these parameters select; every integer parameter is checked, whether the
+    /// selected model uses it or not, so a bad value never lies dormant.
+    fn spec(&self) -> Result<FilmSpec, String> {
+        enum_item("model", MODEL, self.model)?;
+        enum_item("quadrature", QUADRATURE, self.quadrature)?;
+        enum_item("cavitation", CAVITATION, self.cavitation)?;
+        let points = count("quadrature_points", self.quadrature_points)?;
+        let n_theta = count("n_theta", self.n_theta)?;
+        let n_z = count("n_z", self.n_z)?;
+        let quadrature = match self.quadrature {
+            QUADRATURE_RECTANGLE => Quadrature::Rectangle { points },
+            _ => Quadrature::Exact,
+        };
+        let cavitation = match self.cavitation {
+            CAVITATION_CLIP => Cavitation::Clip,
+            _ => Cavitation::Reynolds,
+        };
+        Ok(match self.model {
+            MODEL_SOMMERFELD => FilmSpec::Sommerfeld,
+            MODEL_GUMBEL => FilmSpec::Gumbel,
+            MODEL_FINITE => FilmSpec::Finite(FiniteOptions {
+                n_theta,
+                n_z,
+                cavitation,
+                ..FiniteOptions::default()
+            }),
+            _ => FilmSpec::Dynamic { quadrature },
+        })
+    }
+}
+
+/// Fails on any non-finite number, naming it (a model must never hand out NaN silently).
+fn check_finite(values: &[(&str, f64)]) -> Result<(), String> {
+    match values.iter().find(|(_, value)| !value.is_finite()) {
+        Some((name, value)) => Err(format!("the film model returned {name} = {value}")),
+        None => Ok(()),
+    }
+}
+
+impl JournalBearing {
+    fn kinematics(&self) -> Kinematics {
+        Kinematics::new(self.e_m, self.v_m_s, self.omega_rad_s)
+    }
+
+    fn film(&mut self) -> Result<&mut Film, Failure> {
+        if self.film.is_none() {
+            let spec = self.parameters.spec().map_err(Failure::Parameter)?;
+            let film = Film::new(self.parameters.geometry(), &spec)
+                .map_err(|e| Failure::Parameter(e.to_string()))?;
+            self.film = Some(film);
+        }
+        Ok(self.film.as_mut().expect("just built"))
+    }
+
+    /// F and the derived outputs at the current inputs (cached).
+    fn output(&mut self) -> Result<FilmOutput, Failure> {
+        let kinematics = self.kinematics();
+        let result = match &self.evaluation {
+            Evaluation::Output(result) => result.clone(),
+            Evaluation::Linearized(result) => result.clone().map(|(output, _)| output),
+            Evaluation::Stale => {
+                let film = self.film()?;
+                let result = evaluate(film, &kinematics);
+                self.evaluation = Evaluation::Output(result.clone());
+                result
+            }
+        };
+        result.map_err(Failure::Film)
+    }
+
+    /// Outputs and the linearisation at the current inputs (cached).
+    fn linearized(&mut self) -> Result<(FilmOutput, FilmCoefficients), Failure> {
+        let kinematics = self.kinematics();
+        let result = match &self.evaluation {
+            Evaluation::Linearized(result) => result.clone(),
+            _ => {
+                let film = self.film()?;
+                let result = evaluate_linearized(film, &kinematics);
+                self.evaluation = Evaluation::Linearized(result.clone());
+                result
+            }
+        };
+        result.map_err(Failure::Film)
+    }
+}
+
+/// The inputs are checked here, before the model, so a collapse or a NaN is reported the same
+/// way by every model.
+fn evaluate(film: &mut Film, kinematics: &Kinematics) -> Result<FilmOutput, String> {
+    let text = |e: FilmError| e.to_string();
+    kinematics.validate(film.geometry()).map_err(text)?;
+    let output = film.evaluate(kinematics).map_err(text)?;
+    check_output(&output)?;
+    Ok(output)
+}
+
+fn evaluate_linearized(
+    film: &mut Film,
+    kinematics: &Kinematics,
+) -> Result<(FilmOutput, FilmCoefficients), String> {
+    let text = |e: FilmError| e.to_string();
+    kinematics.validate(film.geometry()).map_err(text)?;
+    let (output, coefficients) = film.evaluate_linearized(kinematics).map_err(text)?;
+    check_output(&output)?;
+    let k = coefficients.stiffness_n_m;
+    let c = coefficients.damping_n_s_m;
+    let w = coefficients.force_per_omega_n_s;
+    check_finite(&[
+        ("K_xx", k[(0, 0)]),
+        ("K_xy", k[(0, 1)]),
+        ("K_yx", k[(1, 0)]),
+        ("K_yy", k[(1, 1)]),
+        ("C_xx", c[(0, 0)]),
+        ("C_xy", c[(0, 1)]),
+        ("C_yx", c[(1, 0)]),
+        ("C_yy", c[(1, 1)]),
+        ("dF_x/domega", w.x),
+        ("dF_y/domega", w.y),
+    ])?;
+    Ok((output, coefficients))
+}
+
+fn check_output(o: &FilmOutput) -> Result<(), String> {
+    check_finite(&[
+        ("F_x", o.force_n.x),
+        ("F_y", o.force_n.y),
+        ("eps", o.eps),
+        ("h_min", o.h_min_m),
+        ("p_max", o.p_max_pa),
+        ("theta_1", o.theta_1_rad),
+        ("theta_2", o.theta_2_rad),
+        ("friction_torque", o.friction_torque_n_m),
+        ("power_loss", o.power_loss_w),
+    ])
+}

@@ -1,0 +1,404 @@
+//! The JournalBearing variable table (DESIGN.md section 4): names, value references, units,
+//! start values. The start values are the paper's bearing (Table 2) with L/D = 0.5.
+
+use crate::fmi2::{
+    Causality, DefaultExperiment, EnumItem, EnumType, ModelInfo, Unit, ValueRef, VarType,
+    Variability, Variable,
+};
+
+// Parameters.
+pub const D: ValueRef = 1;
+pub const L: ValueRef = 2;
+pub const C: ValueRef = 3;
+pub const MU: ValueRef = 4;
+pub const MODEL: ValueRef = 5;
+pub const QUADRATURE: ValueRef = 6;
+pub const QUADRATURE_POINTS: ValueRef = 7;
+pub const N_THETA: ValueRef = 8;
+pub const N_Z: ValueRef = 9;
+pub const CAVITATION: ValueRef = 10;
+// Inputs.
+pub const E_X: ValueRef = 20;
+pub const E_Y: ValueRef = 21;
+pub const V_X: ValueRef = 22;
+pub const V_Y: ValueRef = 23;
+pub const OMEGA: ValueRef = 24;
+pub const INPUTS: &[ValueRef] = &[E_X, E_Y, V_X, V_Y, OMEGA];
+// Outputs.
+pub const F_X: ValueRef = 40;
+pub const F_Y: ValueRef = 41;
+pub const EPS: ValueRef = 42;
+pub const H_MIN: ValueRef = 43;
+pub const P_MAX: ValueRef = 44;
+pub const THETA_1: ValueRef = 45;
+pub const THETA_2: ValueRef = 46;
+pub const K_XX: ValueRef = 47;
+pub const K_XY: ValueRef = 48;
+pub const K_YX: ValueRef = 49;
+pub const K_YY: ValueRef = 50;
+pub const C_XX: ValueRef = 51;
+pub const C_XY: ValueRef = 52;
+pub const C_YX: ValueRef = 53;
+pub const C_YY: ValueRef = 54;
+pub const FRICTION_TORQUE: ValueRef = 55;
+pub const POWER_LOSS: ValueRef = 56;
+
+// Enumeration values (FMI enumeration items start at 1).
+pub const MODEL_SOMMERFELD: i32 = 1;
+pub const MODEL_GUMBEL: i32 = 2;
+pub const MODEL_DYNAMIC: i32 = 3;
+pub const MODEL_FINITE: i32 = 4;
+pub const QUADRATURE_EXACT: i32 = 1;
+pub const QUADRATURE_RECTANGLE: i32 = 2;
+pub const CAVITATION_REYNOLDS: i32 = 1;
+pub const CAVITATION_CLIP: i32 = 2;
+
+const M: Unit = Unit::si("m", 0, 1, 0, 0);
+const M_PER_S: Unit = Unit::si("m/s", 0, 1, -1, 0);
+const RAD: Unit = Unit::si("rad", 0, 0, 0, 1);
+const RAD_PER_S: Unit = Unit::si("rad/s", 0, 0, -1, 1);
+const N: Unit = Unit::si("N", 1, 1, -2, 0);
+const N_PER_M: Unit = Unit::si("N/m", 1, 0, -2, 0);
+const N_S_PER_M: Unit = Unit::si("N.s/m", 1, 0, -1, 0);
+const PA: Unit = Unit::si("Pa", 1, -1, -2, 0);
+const PA_S: Unit = Unit::si("Pa.s", 1, -1, -1, 0);
+const W: Unit = Unit::si("W", 1, 2, -3, 0);
+const N_M: Unit = Unit::si("N.m", 1, 2, -2, 0);
+
+const FILM_MODEL: EnumType = EnumType {
+    name: "FilmModel",
+    description: "Film-force model (DESIGN.md section 2)",
+    items: &[
+        EnumItem {
+            name: "sommerfeld",
+            value: MODEL_SOMMERFELD,
+            description: "Short bearing, full film",
+        },
+        EnumItem {
+            name: "gumbel",
+            value: MODEL_GUMBEL,
+            description: "Short bearing, half film fixed opposite the minimum film",
+        },
+        EnumItem {
+            name: "dynamic",
+            value: MODEL_DYNAMIC,
+            description:
+                "Short bearing, half film where the pressure is positive (the paper's model)",
+        },
+        EnumItem {
+            name: "finite",
+            value: MODEL_FINITE,
+            description: "Finite-volume solution of the Reynolds equation",
+        },
+    ],
+};
+const QUADRATURE_TYPE: EnumType = EnumType {
+    name: "Quadrature",
+    description: "How the dynamic model integrates over the positive-pressure zone",
+    items: &[
+        EnumItem {
+            name: "exact",
+            value: QUADRATURE_EXACT,
+            description: "Closed-form integrals",
+        },
+        EnumItem {
+            name: "rectangle",
+            value: QUADRATURE_RECTANGLE,
+            description: "Rectangle rule with quadrature_points points (the paper's method)",
+        },
+    ],
+};
+const CAVITATION_TYPE: EnumType = EnumType {
+    name: "Cavitation",
+    description: "Cavitation treatment of the finite model",
+    items: &[
+        EnumItem {
+            name: "reynolds",
+            value: CAVITATION_REYNOLDS,
+            description: "p >= 0 complementarity (Swift-Stieber / Reynolds condition)",
+        },
+        EnumItem {
+            name: "clip",
+            value: CAVITATION_CLIP,
+            description: "Linear solve, then negative pressures set to zero",
+        },
+    ],
+};
+
+const fn real_parameter(
+    name: &'static str,
+    vr: ValueRef,
+    unit: &'static Unit,
+    start: f64,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        ty: VarType::Real {
+            unit: Some(unit),
+            start: Some(start),
+        },
+        depends_on: &[],
+    }
+}
+
+const fn integer_parameter(
+    name: &'static str,
+    vr: ValueRef,
+    start: i32,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        ty: VarType::Integer { start: Some(start) },
+        depends_on: &[],
+    }
+}
+
+const fn enum_parameter(
+    name: &'static str,
+    vr: ValueRef,
+    declared: &'static EnumType,
+    start: i32,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        ty: VarType::Enumeration {
+            declared,
+            start: Some(start),
+        },
+        depends_on: &[],
+    }
+}
+
+const fn input(
+    name: &'static str,
+    vr: ValueRef,
+    unit: &'static Unit,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        description,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        ty: VarType::Real {
+            unit: Some(unit),
+            start: Some(0.0),
+        },
+        depends_on: &[],
+    }
+}
+
+/// A film output; the eccentricity-only ones (eps, h_min) declare only e as dependency.
+const fn output(
+    name: &'static str,
+    vr: ValueRef,
+    unit: Option<&'static Unit>,
+    depends_on: &'static [ValueRef],
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        description,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        ty: VarType::Real { unit, start: None },
+        depends_on,
+    }
+}
+
+const E_ONLY: &[ValueRef] = &[E_X, E_Y];
+
+pub const VARIABLES: &[Variable] = &[
+    real_parameter("D", D, &M, 0.020, "Journal diameter"),
+    real_parameter("L", L, &M, 0.010, "Bearing length"),
+    real_parameter("c", C, &M, 20e-6, "Radial clearance"),
+    real_parameter(
+        "mu",
+        MU,
+        &PA_S,
+        0.0117,
+        "Dynamic viscosity of the lubricant",
+    ),
+    enum_parameter(
+        "model",
+        MODEL,
+        &FILM_MODEL,
+        MODEL_DYNAMIC,
+        "Film-force model",
+    ),
+    enum_parameter(
+        "quadrature",
+        QUADRATURE,
+        &QUADRATURE_TYPE,
+        QUADRATURE_EXACT,
+        "Integration of the dynamic model",
+    ),
+    integer_parameter(
+        "quadrature_points",
+        QUADRATURE_POINTS,
+        100,
+        "Points of the rectangle rule (quadrature = rectangle)",
+    ),
+    integer_parameter(
+        "n_theta",
+        N_THETA,
+        30,
+        "Finite model: cells around the circumference",
+    ),
+    integer_parameter("n_z", N_Z, 30, "Finite model: cells along the axis"),
+    enum_parameter(
+        "cavitation",
+        CAVITATION,
+        &CAVITATION_TYPE,
+        CAVITATION_REYNOLDS,
+        "Finite model: cavitation treatment",
+    ),
+    input(
+        "e_x",
+        E_X,
+        &M,
+        "Journal centre minus bearing centre, X (bearing frame)",
+    ),
+    input(
+        "e_y",
+        E_Y,
+        &M,
+        "Journal centre minus bearing centre, Y (bearing frame)",
+    ),
+    input("v_x", V_X, &M_PER_S, "de_x/dt"),
+    input("v_y", V_Y, &M_PER_S, "de_y/dt"),
+    input(
+        "omega",
+        OMEGA,
+        &RAD_PER_S,
+        "Journal angular velocity relative to the bearing, counter-clockwise positive",
+    ),
+    output(
+        "F_x",
+        F_X,
+        Some(&N),
+        INPUTS,
+        "Force of the film on the journal, X",
+    ),
+    output(
+        "F_y",
+        F_Y,
+        Some(&N),
+        INPUTS,
+        "Force of the film on the journal, Y",
+    ),
+    output("eps", EPS, None, E_ONLY, "Eccentricity ratio |e|/c"),
+    output(
+        "h_min",
+        H_MIN,
+        Some(&M),
+        E_ONLY,
+        "Minimum film thickness c(1 - eps)",
+    ),
+    output(
+        "p_max",
+        P_MAX,
+        Some(&PA),
+        INPUTS,
+        "Largest film pressure (gauge)",
+    ),
+    output(
+        "theta_1",
+        THETA_1,
+        Some(&RAD),
+        INPUTS,
+        "Start of the positive-pressure zone, counter-clockwise from +X",
+    ),
+    output(
+        "theta_2",
+        THETA_2,
+        Some(&RAD),
+        INPUTS,
+        "End of the positive-pressure zone, counter-clockwise from +X",
+    ),
+    output("K_xx", K_XX, Some(&N_PER_M), INPUTS, "Stiffness -dF_x/de_x"),
+    output("K_xy", K_XY, Some(&N_PER_M), INPUTS, "Stiffness -dF_x/de_y"),
+    output("K_yx", K_YX, Some(&N_PER_M), INPUTS, "Stiffness -dF_y/de_x"),
+    output("K_yy", K_YY, Some(&N_PER_M), INPUTS, "Stiffness -dF_y/de_y"),
+    output("C_xx", C_XX, Some(&N_S_PER_M), INPUTS, "Damping -dF_x/dv_x"),
+    output("C_xy", C_XY, Some(&N_S_PER_M), INPUTS, "Damping -dF_x/dv_y"),
+    output("C_yx", C_YX, Some(&N_S_PER_M), INPUTS, "Damping -dF_y/dv_x"),
+    output("C_yy", C_YY, Some(&N_S_PER_M), INPUTS, "Damping -dF_y/dv_y"),
+    output(
+        "friction_torque",
+        FRICTION_TORQUE,
+        Some(&N_M),
+        INPUTS,
+        "Viscous torque of the film on the journal about its axis",
+    ),
+    output(
+        "power_loss",
+        POWER_LOSS,
+        Some(&W),
+        INPUTS,
+        "Power dissipated in the film by shear",
+    ),
+];
+
+const DOCUMENTATION: &str = r#"<h2>Conventions</h2>
+<ul>
+<li>SI units. Bearing frame X-Y with the bearing centre at the origin; all inputs are in the
+bearing's own frame.</li>
+<li><code>e = (e_x, e_y)</code> = journal centre minus bearing centre, <code>v = de/dt</code>,
+<code>omega</code> = angular velocity of the journal relative to the bearing, counter-clockwise
+positive.</li>
+<li>Angles theta are measured counter-clockwise from +X; the film thickness is
+<code>h(theta) = c - e_x cos(theta) - e_y sin(theta)</code>.</li>
+<li><code>F</code> is the force exerted <em>by the film on the journal</em>.</li>
+<li>Dynamic coefficients use the rotordynamics convention <code>K_ij = -dF_i/de_j</code>,
+<code>C_ij = -dF_i/dv_j</code> at fixed omega.</li>
+</ul>
+<h2>Behaviour</h2>
+<ul>
+<li>The bearing is algebraic: outputs are a direct function of the inputs (declared in
+ModelStructure). They are evaluated lazily when an output is read after an input changed, and
+in fmi2DoStep; K and C only when one of them or a directional derivative is asked for.</li>
+<li>A film collapse (eps &gt;= 1) or a non-finite input makes fmi2DoStep return fmi2Discard, and
+reading an output then returns fmi2Error; the log message names the value. Restore an earlier
+FMU state (fmi2SetFMUstate) to continue.</li>
+<li>Parameters are fixed; bad values are rejected by fmi2ExitInitializationMode with a message.</li>
+<li>fmi2GetDirectionalDerivative gives dF/de = -K, dF/dv = -C, dF/domega, and the derivatives of
+eps and h_min (undefined at e = 0).</li>
+</ul>
+<p>Reference: Daniel, Machado &amp; Cavalca, Mech. Mach. Theory 99 (2016) 19-36.</p>
+"#;
+
+pub const INFO: ModelInfo = ModelInfo {
+    model_name: "JournalBearing",
+    model_identifier: "JournalBearing",
+    guid: "{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}",
+    description: "Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal's motion",
+    units: &[&M, &M_PER_S, &RAD, &RAD_PER_S, &N, &N_PER_M, &N_S_PER_M, &PA, &PA_S, &W, &N_M],
+    enum_types: &[&FILM_MODEL, &QUADRATURE_TYPE, &CAVITATION_TYPE],
+    variables: VARIABLES,
+    default_experiment: DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 0.1,
+        tolerance: 1e-6,
+        step_size: 1e-5,
+    },
+    provides_directional_derivative: true,
+    documentation_html: DOCUMENTATION,
+};

@@ -1,0 +1,141 @@
+//! Building and packaging the FMUs.
+
+use crate::system::{ensure_debian_packages, output, run};
+use crate::{root, Result};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+use zip::write::SimpleFileOptions;
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"))
+}
+
+/// The FMI 2.0 platform folder for this machine. FMI 2.0 has no name for 64-bit ARM Linux;
+/// importers (fmpy, rust-fmi) look in linux64 there too.
+fn platform() -> Result<&'static str> {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64" | "aarch64") => Ok("linux64"),
+        (os, arch) => Err(format!("packaging for {os}/{arch} is not supported")),
+    }
+}
+
+/// `fmu-metadata <args>` from the release build.
+fn metadata(args: &[&str]) -> Result<String> {
+    output(Command::new(target_dir().join("release/fmu-metadata")).args(args))
+}
+
+fn model_identifiers() -> Result<Vec<String>> {
+    Ok(metadata(&["list"])?.lines().map(str::to_owned).collect())
+}
+
+fn build_release() -> Result {
+    // fmi-sys generates the fmi2 bindings with bindgen, which needs libclang.
+    ensure_debian_packages(&["libclang-dev"], "bindgen in fmi-sys needs libclang")?;
+    let started = Instant::now();
+    run(cargo().current_dir(root()).args([
+        "build",
+        "--release",
+        "-p",
+        "lubejoint",
+        "--lib",
+        "--bin",
+        "fmu-metadata",
+    ]))?;
+    eprintln!(
+        "xtask: release build took {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn committed_xml(identifier: &str) -> PathBuf {
+    root()
+        .join("modelDescription")
+        .join(format!("{identifier}.xml"))
+}
+
+/// `cargo xtask xml`: rewrites the committed model descriptions from the code.
+pub fn write_xml() -> Result {
+    build_release()?;
+    for identifier in model_identifiers()? {
+        let path = committed_xml(&identifier);
+        fs::write(&path, metadata(&["xml", &identifier])?)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        eprintln!("xtask: wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `cargo xtask fmu`: builds and zips every FMU; returns the archives.
+pub fn build_fmus() -> Result<Vec<PathBuf>> {
+    let started = Instant::now();
+    build_release()?;
+    let library = target_dir().join("release/liblubejoint.so");
+    let binary =
+        fs::read(&library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    let out_dir = root().join("fmu-build");
+    fs::create_dir_all(&out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let mut archives = Vec::new();
+    for identifier in model_identifiers()? {
+        let xml = metadata(&["xml", &identifier])?;
+        let committed = fs::read_to_string(committed_xml(&identifier)).unwrap_or_default();
+        if committed != xml {
+            return Err(format!(
+                "{} differs from the code's variable table; run `cargo xtask xml` and commit it",
+                committed_xml(&identifier).display()
+            ));
+        }
+        let html = metadata(&["html", &identifier])?;
+        let path = out_dir.join(format!("{identifier}.fmu"));
+        let entries: [(String, &[u8]); 3] = [
+            ("modelDescription.xml".into(), xml.as_bytes()),
+            (format!("binaries/{}/{identifier}.so", platform()?), &binary),
+            ("documentation/index.html".into(), html.as_bytes()),
+        ];
+        write_zip(&path, &entries)?;
+        eprintln!("xtask: wrote {}", path.display());
+        archives.push(path);
+    }
+    eprintln!(
+        "xtask: `cargo xtask fmu` took {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    Ok(archives)
+}
+
+/// Zip entry names always use '/', whatever the host, as the FMI standard requires.
+fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
+    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let file = fs::File::create(path).map_err(|e| fail(&e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for (name, data) in entries {
+        debug_assert!(!name.contains('\\'));
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| fail(&e))?;
+        zip.write_all(data).map_err(|e| fail(&e))?;
+    }
+    zip.finish().map_err(|e| fail(&e))?;
+    Ok(())
+}
+
+/// `cargo xtask test`: the FMU tests must find fresh FMUs, and fail (not skip) without them.
+pub fn cargo_test(extra: &[String]) -> Result {
+    run(cargo()
+        .current_dir(root())
+        .args(["test", "--workspace"])
+        .args(extra)
+        .env("LUBEJOINT_REQUIRE_FMU", "1"))
+}
