@@ -65,7 +65,7 @@
     <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard (e.g. film collapse in fmi2DoStep)"/>
     <Category name="logStatusError" description="Messages of calls that return fmi2Error (wrong state, bad argument, bad parameter)"/>
     <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (internal failure)"/>
-    <Category name="logAll" description="Enables every category"/>
+    <Category name="logAll" description="Switches every category on or off (fmi2SetDebugLogging)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="0.1" tolerance="1e-6" stepSize="1e-5"/>
   <ModelVariables>

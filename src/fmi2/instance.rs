@@ -103,7 +103,6 @@ pub struct Instance {
     pub(super) phase: Phase,
     pub(super) clock: Clock,
     pub(super) logger: Logger,
-    logging_on_at_instantiation: bool,
     resource_dir: Option<PathBuf>,
     /// Backing store for the pointers fmi2GetString hands out (valid until the next call).
     pub(super) strings: Vec<CString>,
@@ -113,19 +112,13 @@ pub struct Instance {
 }
 
 impl Instance {
-    pub fn new(
-        model: Box<dyn ModelObject>,
-        logger: Logger,
-        logging_on: bool,
-        resource_dir: Option<PathBuf>,
-    ) -> Self {
+    pub fn new(model: Box<dyn ModelObject>, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
         Self {
             magic: INSTANCE_MAGIC,
             model,
             phase: Instantiated,
             clock: Clock::new(),
             logger,
-            logging_on_at_instantiation: logging_on,
             resource_dir,
             strings: Vec::new(),
             states: HashSet::new(),
@@ -297,8 +290,8 @@ impl Instance {
         Status::Ok
     }
 
-    /// Back to the state right after fmi2Instantiate: start values, no experiment, the
-    /// logging switches given at instantiation. FMU states stay valid (they are the master's).
+    /// Back to the state right after fmi2Instantiate: start values, no experiment. The logging
+    /// switches are the master's choice and stay as they are; so do the FMU states.
     pub fn reset(&mut self) -> Status {
         const F: &str = "fmi2Reset";
         if let Err(status) = self.require(F, NOT_FATAL) {
@@ -311,7 +304,6 @@ impl Instance {
         self.clock = Clock::new();
         self.phase = Instantiated;
         self.strings.clear();
-        self.logger.set_defaults(self.logging_on_at_instantiation);
         self.event("reset to the instantiated state with start values");
         Status::Ok
     }

@@ -56,7 +56,7 @@ impl Category {
                 "Messages of calls that return fmi2Error (wrong state, bad argument, bad parameter)"
             }
             Category::StatusFatal => "Messages of calls that return fmi2Fatal (internal failure)",
-            Category::All => "Enables every category",
+            Category::All => "Switches every category on or off (fmi2SetDebugLogging)",
         }
     }
 
@@ -124,20 +124,17 @@ impl Logger {
             instance_name,
             enabled: [false; Category::ALL.len()],
         };
-        logger.set_defaults(logging_on);
+        for category in Category::ALL {
+            let status_category = !matches!(category, Category::Events | Category::All);
+            logger.enabled[category.index()] = logging_on || status_category;
+        }
         logger
     }
 
-    pub fn set_defaults(&mut self, logging_on: bool) {
-        for category in Category::ALL {
-            let status_category = !matches!(category, Category::Events | Category::All);
-            self.enabled[category.index()] = logging_on || status_category;
-        }
-    }
-
-    /// fmi2SetDebugLogging: no categories means all of them.
+    /// fmi2SetDebugLogging: no categories, or `logAll`, switches every category; otherwise
+    /// only the named ones, so a later call can still silence one category.
     pub fn set(&mut self, on: bool, categories: &[Category]) {
-        if categories.is_empty() {
+        if categories.is_empty() || categories.contains(&Category::All) {
             self.enabled = [on; Category::ALL.len()];
         }
         for &category in categories {
@@ -146,7 +143,7 @@ impl Logger {
     }
 
     pub fn is_enabled(&self, category: Category) -> bool {
-        self.enabled[category.index()] || self.enabled[Category::All.index()]
+        self.enabled[category.index()]
     }
 
     pub fn instance_name(&self) -> &str {

@@ -186,7 +186,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 None
             }
         };
-        let instance = Instance::new((entry.create)(), logger, loggingOn != 0, resource_dir);
+        let instance = Instance::new((entry.create)(), logger, resource_dir);
         instance.event(&format!(
             "instantiated {} (resources: {:?})",
             entry.info.model_identifier,

@@ -1,0 +1,84 @@
+//! Shared helpers of the tests that drive the packaged FMU through its C ABI.
+#![allow(dead_code)] // each test binary uses a different subset
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{Common, InstanceCS};
+use fmi::traits::FmiImport;
+use std::path::PathBuf;
+
+pub const FMU: &str = "JournalBearing";
+
+/// The packaged FMU, or None (with a message) when it has not been built. Under
+/// `cargo xtask test` (LUBEJOINT_REQUIRE_FMU=1) a missing FMU is a failure, not a skip.
+pub fn import() -> Option<Fmi2Import> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("fmu-build/{FMU}.fmu"));
+    if !path.exists() {
+        let message = format!(
+            "{} is missing: run `cargo xtask fmu` first (or `cargo xtask test`)",
+            path.display()
+        );
+        if std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_some() {
+            panic!("{message}");
+        }
+        eprintln!("SKIPPED: {message}");
+        return None;
+    }
+    Some(fmi::import::from_path(&path).expect("the FMU imports"))
+}
+
+/// Value reference of `name`, read from the FMU's own modelDescription.xml.
+pub fn vr(import: &Fmi2Import, name: &str) -> u32 {
+    import
+        .model_description()
+        .model_variable_by_name(name)
+        .unwrap_or_else(|_| panic!("variable {name} in modelDescription.xml"))
+        .value_reference
+}
+
+pub fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
+    names.iter().map(|name| vr(import, name)).collect()
+}
+
+pub const INPUTS: [&str; 5] = ["e_x", "e_y", "v_x", "v_y", "omega"];
+pub const OUTPUTS: [&str; 17] = [
+    "F_x",
+    "F_y",
+    "eps",
+    "h_min",
+    "p_max",
+    "theta_1",
+    "theta_2",
+    "K_xx",
+    "K_xy",
+    "K_yx",
+    "K_yy",
+    "C_xx",
+    "C_xy",
+    "C_yx",
+    "C_yy",
+    "friction_torque",
+    "power_loss",
+];
+
+/// A new instance in Initialization Mode (start time 0, no stop time).
+pub fn in_initialization(import: &Fmi2Import, name: &str) -> InstanceCS {
+    let mut instance = import
+        .instantiate_cs(name, false, true)
+        .expect("instantiates");
+    Common::setup_experiment(&mut instance, None, 0.0, None).expect("setup");
+    Common::enter_initialization_mode(&mut instance).expect("enter init");
+    instance
+}
+
+/// A new instance after initialization with the default parameters.
+pub fn initialized(import: &Fmi2Import, name: &str) -> InstanceCS {
+    let mut instance = in_initialization(import, name);
+    Common::exit_initialization_mode(&mut instance).expect("exit init");
+    instance
+}
+
+pub fn get_reals(instance: &mut InstanceCS, vrs: &[u32]) -> Result<Vec<f64>, fmi::fmi2::Fmi2Error> {
+    let mut out = vec![0.0; vrs.len()];
+    Common::get_real(instance, vrs, &mut out)?;
+    Ok(out)
+}

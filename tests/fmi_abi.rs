@@ -1,0 +1,415 @@
+//! The FMU's C ABI called directly (raw bindings of the packaged binary), for what the `fmi`
+//! importer cannot do: our own logger callback, NULL pointers, a wrong GUID or fmuType, odd
+//! resource locations, foreign FMU-state pointers.
+
+mod common;
+
+use common::*;
+use fmi::fmi2::binding::*;
+use fmi::traits::FmiImport;
+use std::ffi::{c_char, CStr, CString};
+use std::sync::Mutex;
+
+#[derive(Debug, Clone)]
+struct Record {
+    status: fmi2Status,
+    category: Option<String>,
+    format: String,
+    message: String,
+}
+
+type Records = Mutex<Vec<Record>>;
+
+/// Receives the logger call. The FMU calls the logger as `logger(env, name, status, category,
+/// "%s", message)`; on the x86-64 SysV and AArch64 Linux ABIs a variadic call with pointer
+/// arguments passes them exactly as to this non-variadic function (stable Rust cannot define
+/// a variadic one).
+unsafe extern "C" fn capture(
+    env: fmi2ComponentEnvironment,
+    _instance: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    argument: *const c_char,
+) {
+    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    let format = text(format);
+    let message = if format == "%s" {
+        text(argument)
+    } else {
+        format.clone()
+    };
+    let record = Record {
+        status,
+        category: (!category.is_null()).then(|| text(category)),
+        format,
+        message,
+    };
+    unsafe { &*(env as *const Records) }
+        .lock()
+        .unwrap()
+        .push(record);
+}
+
+fn callbacks(records: &Records) -> fmi2CallbackFunctions {
+    type Plain = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    type Variadic = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    );
+    // SAFETY: see `capture`; both are plain C function pointers of the same size.
+    let logger = unsafe { std::mem::transmute::<Plain, Variadic>(capture) };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: records as *const Records as *mut _,
+    }
+}
+
+struct Raw {
+    import: fmi::fmi2::import::Fmi2Import,
+    lib: Fmi2Binding,
+    guid: CString,
+}
+
+fn raw() -> Option<Raw> {
+    let import = import()?;
+    let lib = import.binding(FMU).expect("loads the binary");
+    let guid = CString::new(import.model_description().guid.clone()).unwrap();
+    Some(Raw { import, lib, guid })
+}
+
+impl Raw {
+    fn instantiate(
+        &self,
+        records: &Records,
+        guid: &CStr,
+        kind: fmi2Type,
+        resources: Option<&CStr>,
+    ) -> fmi2Component {
+        let functions = callbacks(records);
+        unsafe {
+            self.lib.fmi2Instantiate(
+                c"raw".as_ptr(),
+                kind,
+                guid.as_ptr(),
+                resources.map_or(std::ptr::null(), CStr::as_ptr),
+                &functions,
+                0,
+                1,
+            )
+        }
+    }
+
+    fn cs(&self, records: &Records) -> fmi2Component {
+        let c = self.instantiate(records, &self.guid, fmi2Type_fmi2CoSimulation, None);
+        assert!(!c.is_null());
+        c
+    }
+}
+
+fn declared_categories(raw: &Raw) -> Vec<String> {
+    let md = raw.import.model_description();
+    md.log_categories
+        .as_ref()
+        .unwrap()
+        .categories
+        .iter()
+        .map(|c| c.name.clone())
+        .collect()
+}
+
+#[test]
+fn log_messages_use_declared_categories_and_a_percent_s_format() {
+    let Some(raw) = raw() else { return };
+    let records = Records::default();
+    let c = raw.cs(&records);
+    let d = vr(&raw.import, "D");
+    unsafe {
+        assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Status_fmi2Error);
+        assert_eq!(raw.lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        // A '%' in a message must arrive verbatim, never be interpreted as a format.
+        let weird = [c"log%s%n%d".as_ptr()];
+        assert_eq!(
+            raw.lib.fmi2SetDebugLogging(c, 1, 1, weird.as_ptr()),
+            fmi2Status_fmi2Error
+        );
+        assert_eq!(raw.lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        assert_eq!(
+            raw.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(raw.lib.fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        assert_eq!(raw.lib.fmi2SetReal(c, &d, 1, &-1.0), fmi2Status_fmi2OK);
+        assert_eq!(raw.lib.fmi2ExitInitializationMode(c), fmi2Status_fmi2Error);
+        raw.lib.fmi2FreeInstance(c);
+    }
+    let records = records.into_inner().unwrap();
+    let declared = declared_categories(&raw);
+    for record in &records {
+        let category = record.category.as_ref().expect("category is never NULL");
+        assert!(
+            declared.contains(category),
+            "{category} not declared in the XML"
+        );
+        assert_eq!(record.format, "%s");
+    }
+    let errors: Vec<&Record> = records
+        .iter()
+        .filter(|r| r.status == fmi2Status_fmi2Error)
+        .collect();
+    let has = |text: &str| errors.iter().any(|r| r.message.contains(text));
+    assert!(has("fmi2DoStep") && has("not allowed"), "{errors:?}");
+    assert!(has("'log%s%n%d'"), "{errors:?}");
+    assert!(
+        has("fmi2ExitInitializationMode") && has("D = -1"),
+        "{errors:?}"
+    );
+    assert!(errors
+        .iter()
+        .all(|r| r.category.as_deref() == Some("logStatusError")));
+    assert!(
+        records
+            .iter()
+            .any(|r| r.category.as_deref() == Some("logEvents")),
+        "loggingOn = true"
+    );
+}
+
+#[test]
+fn debug_logging_is_switched_per_category() {
+    let Some(raw) = raw() else { return };
+    let records = Records::default();
+    let c = raw.cs(&records);
+    unsafe {
+        let off = [c"logStatusError".as_ptr(), c"logEvents".as_ptr()];
+        assert_eq!(
+            raw.lib.fmi2SetDebugLogging(c, 0, 2, off.as_ptr()),
+            fmi2Status_fmi2OK
+        );
+        let before = records.lock().unwrap().len();
+        assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Status_fmi2Error);
+        assert_eq!(raw.lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        assert_eq!(
+            records.lock().unwrap().len(),
+            before,
+            "both categories are off"
+        );
+        assert_eq!(
+            raw.lib.fmi2SetDebugLogging(c, 1, 0, std::ptr::null()),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Status_fmi2Error);
+        raw.lib.fmi2FreeInstance(c);
+    }
+    let records = records.into_inner().unwrap();
+    assert!(
+        records
+            .iter()
+            .any(|r| r.category.as_deref() == Some("logStatusError")),
+        "all on again"
+    );
+}
+
+#[test]
+fn instantiate_checks_guid_type_and_arguments() {
+    let Some(raw) = raw() else { return };
+    let records = Records::default();
+    let wrong = c"{00000000-0000-0000-0000-000000000000}";
+    assert!(raw
+        .instantiate(&records, wrong, fmi2Type_fmi2CoSimulation, None)
+        .is_null());
+    assert!(records
+        .lock()
+        .unwrap()
+        .iter()
+        .any(|r| r.message.contains("GUID")));
+    assert!(raw
+        .instantiate(&records, &raw.guid, fmi2Type_fmi2ModelExchange, None)
+        .is_null());
+    let functions = callbacks(&records);
+    unsafe {
+        let lib = &raw.lib;
+        let guid = raw.guid.as_ptr();
+        let kind = fmi2Type_fmi2CoSimulation;
+        assert!(lib
+            .fmi2Instantiate(
+                c"x".as_ptr(),
+                kind,
+                guid,
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null());
+        assert!(lib
+            .fmi2Instantiate(
+                c"x".as_ptr(),
+                kind,
+                std::ptr::null(),
+                std::ptr::null(),
+                &functions,
+                0,
+                0
+            )
+            .is_null());
+        assert!(lib
+            .fmi2Instantiate(
+                std::ptr::null(),
+                kind,
+                guid,
+                std::ptr::null(),
+                &functions,
+                0,
+                0
+            )
+            .is_null());
+        assert_eq!(CStr::from_ptr(lib.fmi2GetTypesPlatform()), c"default");
+        assert_eq!(CStr::from_ptr(lib.fmi2GetVersion()), c"2.0");
+    }
+}
+
+#[test]
+fn resource_locations_in_every_local_spelling_are_accepted() {
+    let Some(raw) = raw() else { return };
+    let records = Records::default();
+    let spellings = [
+        c"file:///tmp/res",
+        c"file:/tmp/res",
+        c"file://localhost/tmp/res",
+        c"http://host/x",
+    ];
+    for location in spellings.iter().map(|s| Some(*s)).chain([None]) {
+        let c = raw.instantiate(&records, &raw.guid, fmi2Type_fmi2CoSimulation, location);
+        assert!(!c.is_null(), "{location:?}");
+        unsafe { raw.lib.fmi2FreeInstance(c) };
+    }
+    // Only the unusable one is reported (as a warning: the models read no resources).
+    let warnings: Vec<_> = records
+        .lock()
+        .unwrap()
+        .iter()
+        .filter(|r| r.status == fmi2Status_fmi2Warning)
+        .map(|r| r.message.clone())
+        .collect();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("http://host/x"));
+}
+
+#[test]
+fn null_and_foreign_pointers_are_errors_not_crashes() {
+    let Some(raw) = raw() else { return };
+    let records = Records::default();
+    let lib = &raw.lib;
+    let f_x = vr(&raw.import, "F_x");
+    let null_c: fmi2Component = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(lib.fmi2DoStep(null_c, 0.0, 1e-3, 1), fmi2Status_fmi2Error);
+        assert_eq!(lib.fmi2Reset(null_c), fmi2Status_fmi2Error);
+        lib.fmi2FreeInstance(null_c);
+
+        let c = raw.cs(&records);
+        let mut value = 0.0;
+        assert_eq!(
+            lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(lib.fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        // Zero-length arrays may be NULL; non-empty ones may not.
+        assert_eq!(
+            lib.fmi2GetReal(c, std::ptr::null(), 0, std::ptr::null_mut()),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(
+            lib.fmi2GetReal(c, std::ptr::null(), 1, &mut value),
+            fmi2Status_fmi2Error
+        );
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        assert_eq!(
+            lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+            fmi2Status_fmi2OK
+        );
+        assert_eq!(lib.fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        assert_eq!(
+            lib.fmi2GetReal(c, &f_x, 1, std::ptr::null_mut()),
+            fmi2Status_fmi2Error
+        );
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        assert_eq!(
+            lib.fmi2GetFMUstate(c, std::ptr::null_mut()),
+            fmi2Status_fmi2Error
+        );
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+
+        // A pointer this instance never handed out is rejected without being dereferenced.
+        let mut not_a_state = 0u64;
+        let foreign = &mut not_a_state as *mut u64 as fmi2FMUstate;
+        assert_eq!(lib.fmi2SetFMUstate(c, foreign), fmi2Status_fmi2Error);
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+
+        // Freed states are forgotten: a stale copy of the pointer is rejected.
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(lib.fmi2GetFMUstate(c, &mut state), fmi2Status_fmi2OK);
+        let mut stale = state;
+        let mut size = 0usize;
+        assert_eq!(
+            lib.fmi2SerializedFMUstateSize(c, state, &mut size),
+            fmi2Status_fmi2OK
+        );
+        let mut small = vec![0 as fmi2Byte; size - 1];
+        assert_eq!(
+            lib.fmi2SerializeFMUstate(c, state, small.as_mut_ptr(), small.len()),
+            fmi2Status_fmi2Error
+        );
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2FreeFMUstate(c, &mut state), fmi2Status_fmi2OK);
+        assert!(state.is_null());
+        assert_eq!(
+            lib.fmi2FreeFMUstate(c, &mut state),
+            fmi2Status_fmi2OK,
+            "NULL: no-op"
+        );
+        assert_eq!(lib.fmi2FreeFMUstate(c, &mut stale), fmi2Status_fmi2Error);
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+
+        // Unsupported functions answer fmi2Error.
+        let order = 1;
+        assert_eq!(
+            lib.fmi2SetRealInputDerivatives(c, &f_x, 1, &order, &value),
+            fmi2Status_fmi2Error
+        );
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        let mut status = fmi2Status_fmi2OK;
+        assert_eq!(
+            lib.fmi2GetStatus(c, fmi2StatusKind_fmi2DoStepStatus, &mut status),
+            fmi2Status_fmi2Error
+        );
+
+        // A state left allocated is freed with the instance (checked by sanitizers/valgrind).
+        assert_eq!(lib.fmi2Reset(c), fmi2Status_fmi2OK);
+        let mut kept: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(lib.fmi2GetFMUstate(c, &mut kept), fmi2Status_fmi2OK);
+        lib.fmi2FreeInstance(c);
+    }
+    let errors = records
+        .lock()
+        .unwrap()
+        .iter()
+        .filter(|r| r.status == fmi2Status_fmi2Error)
+        .count();
+    assert!(errors >= 8, "every error was logged ({errors})");
+}
