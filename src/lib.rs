@@ -9,9 +9,9 @@
 //! Conventions (frames, signs, units) are those of `shared/DESIGN.md` section 1: SI units
 //! everywhere, force = force of the film on the journal, `K = -dF/de`, `C = -dF/dv`.
 
-pub mod master;
 pub mod fmi2;
 pub mod fmus;
+pub mod master;
 pub mod mechanism;
 pub mod physics;
 pub mod study;
