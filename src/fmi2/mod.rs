@@ -20,6 +20,9 @@ mod state;
 pub mod variables;
 pub mod xml;
 
+#[cfg(test)]
+mod tests;
+
 pub use instance::Phase;
 pub use model::{CoSimModel, ModelEntry, ModelObject, StepError};
 pub use resource::parse_resource_location;

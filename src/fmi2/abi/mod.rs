@@ -187,10 +187,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
         };
         let instance = Instance::new((entry.create)(), logger, resource_dir);
+        let resources = instance.resource_dir().map(|d| d.display().to_string());
         instance.event(&format!(
-            "instantiated {} (resources: {:?})",
+            "instantiated {} (resources: {})",
             entry.info.model_identifier,
-            instance.resource_dir()
+            resources.as_deref().unwrap_or("none")
         ));
         Box::into_raw(Box::new(instance)) as fmi2Component
     };
