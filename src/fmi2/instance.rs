@@ -7,7 +7,7 @@
 
 use super::logging::{Category, Level, Logger};
 use super::model::{ModelObject, StepError};
-use super::variables::{Access, Causality, ModelInfo, ValueRef, Variability, Variable};
+use super::variables::ModelInfo;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::ffi::CString;
@@ -366,134 +366,6 @@ impl Instance {
     pub fn last_successful_time(&mut self, func: &str) -> Result<f64, Status> {
         self.require(func, STATUS_READABLE)?;
         Ok(self.clock.last_successful_time_s)
-    }
-
-    // ---------------------------------------------------------------- variables
-
-    /// The variable `vr` of family `access`, if this call may read (or write) it now.
-    fn check_access(
-        &mut self,
-        func: &str,
-        access: Access,
-        vr: ValueRef,
-        write: bool,
-    ) -> Result<&'static Variable, Status> {
-        let Some(variable) = self.info().variable(access, vr) else {
-            return Err(self.fail(
-                func,
-                &format!("no {access:?} variable has value reference {vr}"),
-            ));
-        };
-        if write && !may_set(variable, self.phase) {
-            let message = format!(
-                "{} ({:?}, {:?}) cannot be set in state {:?}",
-                variable.name, variable.causality, variable.variability, self.phase
-            );
-            return Err(self.fail(func, &message));
-        }
-        Ok(variable)
-    }
-
-    /// Shared body of the four fmi2GetXXX.
-    pub fn get_values<T>(
-        &mut self,
-        func: &str,
-        access: Access,
-        vrs: &[ValueRef],
-        out: &mut [T],
-        get: impl Fn(&mut dyn ModelObject, ValueRef) -> Result<T, String>,
-    ) -> Status {
-        if let Err(status) = self.require(func, READABLE) {
-            return status;
-        }
-        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let variable = match self.check_access(func, access, vr, false) {
-                Ok(variable) => variable,
-                Err(status) => return status,
-            };
-            match self.call_model(func, |m| get(m, vr)) {
-                Ok(Ok(value)) => *slot = value,
-                Ok(Err(message)) => {
-                    return self.fail(func, &format!("{}: {message}", variable.name))
-                }
-                Err(status) => return status,
-            }
-        }
-        Status::Ok
-    }
-
-    /// Shared body of the four fmi2SetXXX.
-    pub fn set_values<T: Copy>(
-        &mut self,
-        func: &str,
-        access: Access,
-        vrs: &[ValueRef],
-        values: &[T],
-        set: impl Fn(&mut dyn ModelObject, ValueRef, T) -> Result<(), String>,
-    ) -> Status {
-        if let Err(status) = self.require(func, WRITABLE) {
-            return status;
-        }
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = match self.check_access(func, access, vr, true) {
-                Ok(variable) => variable,
-                Err(status) => return status,
-            };
-            match self.call_model(func, |m| set(m, vr, value)) {
-                Ok(Ok(())) => {}
-                Ok(Err(message)) => {
-                    return self.fail(func, &format!("{}: {message}", variable.name))
-                }
-                Err(status) => return status,
-            }
-        }
-        Status::Ok
-    }
-
-    pub fn directional_derivative(
-        &mut self,
-        unknowns: &[ValueRef],
-        knowns: &[ValueRef],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Status {
-        const F: &str = "fmi2GetDirectionalDerivative";
-        if let Err(status) = self.require(F, READABLE) {
-            return status;
-        }
-        if !self.info().provides_directional_derivative {
-            return self.fail(F, "not provided (providesDirectionalDerivative = false)");
-        }
-        for (&vr, wanted) in unknowns
-            .iter()
-            .map(|vr| (vr, Causality::Output))
-            .chain(knowns.iter().map(|vr| (vr, Causality::Input)))
-        {
-            match self.info().variable(Access::Real, vr) {
-                Some(v) if v.causality == wanted => {}
-                _ => {
-                    let message = format!("value reference {vr} is not a Real {wanted:?}");
-                    return self.fail(F, &message);
-                }
-            }
-        }
-        match self.call_model(F, |m| m.directional_derivative(unknowns, knowns, seed, out)) {
-            Ok(Ok(())) => Status::Ok,
-            Ok(Err(message)) => self.fail(F, &message),
-            Err(status) => status,
-        }
-    }
-}
-
-/// FMI 2.0 CS state table, footnotes on fmi2SetXXX: before and during initialization anything
-/// with a start value to set (parameters, inputs); after it, inputs and tunable parameters.
-fn may_set(variable: &Variable, phase: Phase) -> bool {
-    match (variable.causality, phase) {
-        (Causality::Output, _) => false,
-        (Causality::Input, Instantiated | InitializationMode | StepComplete) => true,
-        (Causality::Parameter, Instantiated | InitializationMode) => true,
-        (Causality::Parameter, StepComplete) => variable.variability == Variability::Tunable,
-        _ => false,
     }
 }
 

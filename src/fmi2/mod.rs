@@ -12,6 +12,7 @@
 //! instance, as FMI requires).
 
 mod abi;
+mod access;
 mod instance;
 pub mod logging;
 pub mod model;
