@@ -12,6 +12,7 @@
 //! instance, as FMI requires).
 
 mod abi;
+mod access;
 mod instance;
 pub mod logging;
 pub mod model;
@@ -19,6 +20,9 @@ mod resource;
 mod state;
 pub mod variables;
 pub mod xml;
+
+#[cfg(test)]
+mod tests;
 
 pub use instance::Phase;
 pub use model::{CoSimModel, ModelEntry, ModelObject, StepError};
