@@ -210,6 +210,7 @@ impl<'a> Coupler<'a> {
     pub fn run_zero_order_hold(
         &mut self,
         end_s: f64,
+        end_q_rad: f64,
         step_s: f64,
         record: &mut dyn FnMut(CommunicationPoint),
     ) -> Result<(), MasterError> {
@@ -219,6 +220,9 @@ impl<'a> Coupler<'a> {
         record(Self::point(t, &kin, &film));
         let steps = (end_s / step_s).ceil() as usize;
         for n in 0..steps {
+            if kin.q >= end_q_rad {
+                break;
+            }
             let h = (end_s - t).min(step_s);
             let force = [film.force.x, film.force.y];
             self.crank.set_reals(&self.wiring.crank_force, &force)?;
@@ -259,6 +263,7 @@ impl<'a> Coupler<'a> {
     pub fn run_linearized(
         &mut self,
         end_s: f64,
+        end_q_rad: f64,
         rtol: f64,
         atol_n: f64,
         initial_step_s: f64,
@@ -273,7 +278,7 @@ impl<'a> Coupler<'a> {
         let mut kin = self.crank_outputs()?;
         let mut film = self.bearing_outputs(&kin)?;
         record(Self::point(t, &kin, &film));
-        while t < end_s {
+        while t < end_s && kin.q < end_q_rad {
             h = h.min(end_s - t);
             let d_force_d_omega = self.force_per_omega(&omega_refs)?;
             self.crank.save_state()?;

@@ -83,7 +83,10 @@ pub struct CoSimulationSetup {
     pub bearing_parameters: Vec<(String, Parameter)>,
     pub crank_parameters: Vec<(String, Parameter)>,
     pub coupling: Coupling,
+    /// The run ends at this time [s] or when the crank angle reaches `end_crank_angle_rad`,
+    /// whichever comes first.
     pub end_time_s: f64,
+    pub end_crank_angle_rad: f64,
     pub points_per_revolution: usize,
 }
 
@@ -147,7 +150,12 @@ pub fn run(
         match setup.coupling {
             Coupling::ZeroOrderHold { step_s } => {
                 check_step("step", step_s)?;
-                coupler.run_zero_order_hold(end_s, step_s, &mut record)?
+                coupler.run_zero_order_hold(
+                    end_s,
+                    setup.end_crank_angle_rad,
+                    step_s,
+                    &mut record,
+                )?
             }
             Coupling::Linearized {
                 rtol,
@@ -162,6 +170,7 @@ pub fn run(
                 check_step("max step", max_step_s)?;
                 coupler.run_linearized(
                     end_s,
+                    setup.end_crank_angle_rad,
                     rtol,
                     atol_n.max(0.0),
                     initial_step_s,
@@ -175,10 +184,10 @@ pub fn run(
     };
     crank.terminate()?;
     bearing.terminate()?;
-    Ok(CoSimulationResult {
-        samples: sampler.samples,
-        stats,
-    })
+    let mut samples = sampler.samples;
+    // The last communication step may overshoot the end angle; keep the samples before it.
+    samples.retain(|p| p.q_rad <= setup.end_crank_angle_rad * (1.0 + 1e-12));
+    Ok(CoSimulationResult { samples, stats })
 }
 
 fn check_step(name: &'static str, value: f64) -> Result<(), MasterError> {

@@ -160,7 +160,9 @@ impl Case {
             bearing_parameters: bearing,
             crank_parameters: crank,
             coupling,
-            end_time_s: self.end_time_s(),
+            // A free crank slows down under load: stop on the crank angle, with time as a bound.
+            end_time_s: 2.0 * self.end_time_s(),
+            end_crank_angle_rad: self.revolutions * std::f64::consts::TAU,
             points_per_revolution: self.points_per_revolution,
         }
     }

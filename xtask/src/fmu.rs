@@ -135,7 +135,7 @@ fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
 pub fn cargo_test(extra: &[String]) -> Result {
     run(cargo()
         .current_dir(root())
-        .args(["test", "--workspace"])
+        .args(["test", "--workspace", "--release"])
         .args(extra)
         .env("LUBEJOINT_REQUIRE_FMU", "1"))
 }

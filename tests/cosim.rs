@@ -1,0 +1,102 @@
+//! The master end to end through the real FMUs: the linearised co-simulation against the
+//! monolithic run of the same models (one ODE, no FMI), the reference of DESIGN.md section 6.
+//! Needs fmu-build/*.fmu (`cargo xtask test` builds them first).
+
+use std::f64::consts::TAU;
+use std::path::Path;
+
+use lubejoint::master::{Coupling, MasterError};
+use lubejoint::study::{run_case, Case, CaseCoupling, CaseResult, ModelChoice};
+
+fn fmus_present() -> bool {
+    let present = Path::new("fmu-build/JournalBearing.fmu").is_file()
+        && Path::new("fmu-build/SliderCrank.fmu").is_file();
+    if !present && std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_some() {
+        panic!("fmu-build/*.fmu missing: run `cargo xtask fmu`");
+    }
+    present
+}
+
+fn run(case: &Case) -> CaseResult {
+    run_case(case, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Relative RMS of |e| differences over the samples of the 5th revolution.
+fn orbit_difference(a: &CaseResult, b: &CaseResult) -> f64 {
+    let window = |r: &CaseResult| -> Vec<_> {
+        r.samples
+            .iter()
+            .filter(|p| p.q_rad >= 4.0 * TAU - 1e-9)
+            .map(|p| p.e_m)
+            .collect()
+    };
+    let (wa, wb) = (window(a), window(b));
+    assert_eq!(wa.len(), wb.len(), "both runs sample the same crank angles");
+    assert!(wa.len() >= 360);
+    let difference: f64 = wa.iter().zip(&wb).map(|(x, y)| (x - y).norm_squared()).sum();
+    let norm: f64 = wb.iter().map(|y| y.norm_squared()).sum();
+    (difference / norm).sqrt()
+}
+
+#[test]
+fn linearized_cosimulation_matches_the_monolithic_run() {
+    if !fmus_present() {
+        return;
+    }
+    // Issue 4's fidelity requirement: within 0.5 % relative RMS in e over the 5th revolution.
+    for model in [ModelChoice::Dynamic, ModelChoice::Finite] {
+        for ld in [0.2, 0.5] {
+            let cosim = run(&Case::paper(model, ld));
+            let mut reference = Case::paper(model, ld);
+            reference.coupling = CaseCoupling::Monolithic;
+            let monolithic = run(&reference);
+            let difference = orbit_difference(&cosim, &monolithic);
+            eprintln!(
+                "{} L/D = {ld}: relative RMS difference in e {:.4} %, {} communication steps",
+                model.name(),
+                100.0 * difference,
+                cosim.steps
+            );
+            assert!(difference < 5e-3, "{} at L/D = {ld}: {difference}", model.name());
+        }
+    }
+}
+
+#[test]
+fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
+    if !fmus_present() {
+        return;
+    }
+    // Over one revolution at L/D = 1.0 (thick film, mild damping) a 1 µs held-force step is
+    // stable; it must agree with the linearised coupling to a few percent.
+    let mut zoh = Case::paper(ModelChoice::Dynamic, 1.0);
+    zoh.revolutions = 1.0;
+    zoh.coupling = CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: 1e-6 });
+    let mut linearized = zoh.clone();
+    linearized.coupling = CaseCoupling::Fmi(Coupling::linearized_default());
+    let (a, b) = (run(&zoh), run(&linearized));
+    let last = |r: &CaseResult| *r.samples.last().unwrap();
+    let (pa, pb) = (last(&a), last(&b));
+    assert!((pa.q_rad - TAU).abs() < 1e-9 && (pb.q_rad - TAU).abs() < 1e-9);
+    assert!((pa.e_m - pb.e_m).norm() < 0.03 * pb.e_m.norm(), "{pa:?} vs {pb:?}");
+}
+
+#[test]
+fn missing_fmu_and_unknown_variable_are_clear_errors() {
+    if !fmus_present() {
+        return;
+    }
+    let mut case = Case::paper(ModelChoice::Dynamic, 0.5);
+    case.bearing_fmu = "fmu-build/NoSuch.fmu".into();
+    let error = run_case(&case, &mut |_| {}).unwrap_err();
+    assert!(matches!(error, MasterError::FmuLoad { .. }), "{error}");
+
+    // The bearing FMU where the mechanism is expected: it has no 'crank_length'.
+    let mut case = Case::paper(ModelChoice::Dynamic, 0.5);
+    case.crank_fmu = "fmu-build/JournalBearing.fmu".into();
+    let error = run_case(&case, &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(&error, MasterError::UnknownVariable { name, .. } if name == "crank_length"),
+        "{error}"
+    );
+}
