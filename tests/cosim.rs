@@ -33,7 +33,11 @@ fn orbit_difference(a: &CaseResult, b: &CaseResult) -> f64 {
     let (wa, wb) = (window(a), window(b));
     assert_eq!(wa.len(), wb.len(), "both runs sample the same crank angles");
     assert!(wa.len() >= 360);
-    let difference: f64 = wa.iter().zip(&wb).map(|(x, y)| (x - y).norm_squared()).sum();
+    let difference: f64 = wa
+        .iter()
+        .zip(&wb)
+        .map(|(x, y)| (x - y).norm_squared())
+        .sum();
     let norm: f64 = wb.iter().map(|y| y.norm_squared()).sum();
     (difference / norm).sqrt()
 }
@@ -57,7 +61,11 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
                 100.0 * difference,
                 cosim.steps
             );
-            assert!(difference < 5e-3, "{} at L/D = {ld}: {difference}", model.name());
+            assert!(
+                difference < 5e-3,
+                "{} at L/D = {ld}: {difference}",
+                model.name()
+            );
         }
     }
 }
@@ -78,7 +86,10 @@ fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
     let last = |r: &CaseResult| *r.samples.last().unwrap();
     let (pa, pb) = (last(&a), last(&b));
     assert!((pa.q_rad - TAU).abs() < 1e-9 && (pb.q_rad - TAU).abs() < 1e-9);
-    assert!((pa.e_m - pb.e_m).norm() < 0.03 * pb.e_m.norm(), "{pa:?} vs {pb:?}");
+    assert!(
+        (pa.e_m - pb.e_m).norm() < 0.03 * pb.e_m.norm(),
+        "{pa:?} vs {pb:?}"
+    );
 }
 
 #[test]

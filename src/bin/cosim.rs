@@ -31,6 +31,31 @@ struct Cli {
 enum Command {
     /// Run one case and write its time series (sampled at uniform crank angle) to a CSV file.
     Run(RunArgs),
+    /// Reproduce the paper's study: every model at every L/D through the FMUs, the global
+    /// errors (Tables 3-8), run times (Table 9) and figures, written to results/.
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Args)]
+struct ReproduceArgs {
+    /// Directory for REPORT.md, the CSV tables and the PNG figures
+    #[arg(long, default_value = "results")]
+    out_dir: PathBuf,
+    /// L/D ratios (comma-separated)
+    #[arg(long, value_delimiter = ',', default_values_t = [0.2, 0.3, 0.4, 0.5, 1.0])]
+    ld: Vec<f64>,
+    /// Crank revolutions per run (the comparison uses the last one)
+    #[arg(long, default_value_t = 5.0)]
+    revolutions: f64,
+    /// How the bearing and the mechanism are coupled
+    #[arg(long, value_enum, default_value = "linearized")]
+    coupling: CouplingArg,
+    /// The bearing FMU
+    #[arg(long, default_value = "fmu-build/JournalBearing.fmu")]
+    bearing_fmu: PathBuf,
+    /// The mechanism FMU
+    #[arg(long, default_value = "fmu-build/SliderCrank.fmu")]
+    crank_fmu: PathBuf,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -268,11 +293,45 @@ fn run(args: &RunArgs) -> Result<(), String> {
     Ok(())
 }
 
+fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
+    positive("revolutions", args.revolutions)?;
+    for &ld in &args.ld {
+        positive("ld", ld)?;
+    }
+    let mut template = Case::paper(ModelChoice::Dynamic, 0.5);
+    template.revolutions = args.revolutions;
+    template.bearing_fmu = args.bearing_fmu.clone();
+    template.crank_fmu = args.crank_fmu.clone();
+    template.coupling = match args.coupling {
+        CouplingArg::Zoh => CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: 1e-7 }),
+        CouplingArg::Linearized => CaseCoupling::Fmi(Coupling::linearized_default()),
+        CouplingArg::Monolithic => CaseCoupling::Monolithic,
+    };
+    let options = study::StudyOptions {
+        out_dir: args.out_dir.clone(),
+        ratios: args.ld.clone(),
+        models: ModelChoice::ALL.to_vec(),
+        template,
+    };
+    let end_s = options.template.end_time_s();
+    let bar = progress_bar(end_s);
+    let result = study::reproduce(
+        &options,
+        &mut |name| bar.println(format!("running {name}")),
+        &mut |t| bar.set_position((1000.0 * t / end_s).min(1000.0) as u64),
+    );
+    bar.finish_and_clear();
+    let report = result.map_err(|e| e.to_string())?;
+    eprintln!("report written to {}", report.display());
+    Ok(())
+}
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let outcome = match &cli.command {
         Command::Run(args) => run(args),
+        Command::Reproduce(args) => reproduce(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

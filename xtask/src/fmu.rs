@@ -4,8 +4,9 @@ use crate::system::{ensure_debian_packages, output, run};
 use crate::{root, Result};
 use std::fs;
 use std::io::Write;
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
 use std::time::Instant;
 use zip::write::SimpleFileOptions;
 
@@ -133,9 +134,50 @@ fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
 
 /// `cargo xtask test`: the FMU tests must find fresh FMUs, and fail (not skip) without them.
 pub fn cargo_test(extra: &[String]) -> Result {
-    run(cargo()
+    // Cargo's last "test result" line is often a binary without tests (doc tests); CI and
+    // people want the total, so the output is passed through and summed.
+    let mut child = cargo()
         .current_dir(root())
         .args(["test", "--workspace", "--release"])
         .args(extra)
-        .env("LUBEJOINT_REQUIRE_FMU", "1"))
+        .env("LUBEJOINT_REQUIRE_FMU", "1")
+        .stdout(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot run cargo test: {e}"))?;
+    let (mut passed, mut failed, mut ignored) = (0u64, 0u64, 0u64);
+    let stdout = child.stdout.take().expect("piped");
+    for line in BufReader::new(stdout).lines() {
+        let line = line.map_err(|e| format!("reading cargo test output: {e}"))?;
+        println!("{line}");
+        if let Some(rest) = line.strip_prefix("test result: ") {
+            let count = |word: &str| -> u64 {
+                rest.split(';')
+                    .find_map(|part| part.trim().strip_suffix(word))
+                    .and_then(|n| n.trim().parse().ok())
+                    .unwrap_or(0)
+            };
+            passed += count("passed");
+            failed += count("failed");
+            ignored += count("ignored");
+        }
+    }
+    let status = child.wait().map_err(|e| format!("cargo test: {e}"))?;
+    println!("rust: {passed} passed, {failed} failed, {ignored} skipped");
+    if status.success() && failed == 0 {
+        Ok(())
+    } else {
+        Err(format!("cargo test failed ({status})"))
+    }
+}
+
+/// `cargo xtask reproduce`: the paper's study through the freshly built FMUs.
+pub fn reproduce(extra: &[String]) -> Result {
+    ensure_debian_packages(
+        &["fonts-dejavu-core"],
+        "the figures' text needs a TrueType font",
+    )?;
+    run(cargo()
+        .current_dir(root())
+        .args(["run", "--release", "--bin", "cosim", "--", "reproduce"])
+        .args(extra))
 }

@@ -3,7 +3,8 @@
 //! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
-//! * `test`     `fmu`, then `cargo test` with the FMU tests required to run
+//! * `test`     `fmu`, `validate`, then `cargo test --release` with the FMU tests required to run
+//! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
 //!
 //! One library binary serves every FMU (it dispatches on the GUID), so packaging copies the
 //! same `.so` under each FMU's modelIdentifier. The list of FMUs comes from the library itself
@@ -33,8 +34,14 @@ fn main() -> ExitCode {
         Some("fmu") => fmu::build_fmus().map(|_| ()),
         Some("xml") => fmu::write_xml(),
         Some("validate") => validate::validate(),
-        Some("test") => fmu::build_fmus().and_then(|_| fmu::cargo_test(&args[1..])),
-        _ => Err("usage: cargo xtask fmu | xml | validate | test [cargo test args]".into()),
+        Some("test") => fmu::build_fmus()
+            .and_then(|_| validate::validate())
+            .and_then(|_| fmu::cargo_test(&args[1..])),
+        Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
+        _ => Err(
+            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | reproduce [cosim reproduce args]"
+                .into(),
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
