@@ -160,12 +160,15 @@ fn orbit(path: &Path, title: &str, clearance_m: f64, curves: &[Curve]) -> PlotRe
         })
         .collect();
     chart
-        .draw_series(LineSeries::new(circle, BLACK.stroke_width(1)))
+        .draw_series(LineSeries::new(
+            circle,
+            RGBColor(128, 128, 128).stroke_width(1),
+        ))
         .map_err(err)?
         .label("clearance")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
     for (i, curve) in curves.iter().enumerate() {
-        let color = COLORS[(i + 1) % COLORS.len()];
+        let color = COLORS[i % COLORS.len()];
         let points = curve
             .samples
             .iter()

@@ -76,6 +76,8 @@ pub fn reproduce(
             case.model = ModelChoice::Finite;
             case.length_to_diameter = ld;
             case.finite.circumferential_flow = false;
+            // The FMU does not expose this research option, so this one run is monolithic.
+            case.coupling = CaseCoupling::Monolithic;
             on_case(&format!("short-bearing FVM at L/D = {ld}"));
             let result = run_case(&case, progress)?;
             runs.push(Run {
