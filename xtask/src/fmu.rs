@@ -153,7 +153,7 @@ pub fn cargo_test(extra: &[String]) -> Result {
             let count = |word: &str| -> u64 {
                 rest.split(';')
                     .find_map(|part| part.trim().strip_suffix(word))
-                    .and_then(|n| n.trim().parse().ok())
+                    .and_then(|n| n.split_whitespace().last()?.parse().ok())
                     .unwrap_or(0)
             };
             passed += count("passed");

@@ -1,10 +1,8 @@
 //! The JournalBearing variable table (DESIGN.md section 4): names, value references, units,
 //! start values. The start values are the paper's bearing (Table 2) with L/D = 0.5.
 
-use crate::fmi2::{
-    Causality, DefaultExperiment, EnumItem, EnumType, ModelInfo, Unit, ValueRef, VarType,
-    Variability, Variable,
-};
+use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable};
+use crate::fmus::declare::*;
 
 // Parameters.
 pub const D: ValueRef = 1;
@@ -52,18 +50,6 @@ pub const QUADRATURE_EXACT: i32 = 1;
 pub const QUADRATURE_RECTANGLE: i32 = 2;
 pub const CAVITATION_REYNOLDS: i32 = 1;
 pub const CAVITATION_CLIP: i32 = 2;
-
-const M: Unit = Unit::si("m", 0, 1, 0, 0);
-const M_PER_S: Unit = Unit::si("m/s", 0, 1, -1, 0);
-const RAD: Unit = Unit::si("rad", 0, 0, 0, 1);
-const RAD_PER_S: Unit = Unit::si("rad/s", 0, 0, -1, 1);
-const N: Unit = Unit::si("N", 1, 1, -2, 0);
-const N_PER_M: Unit = Unit::si("N/m", 1, 0, -2, 0);
-const N_S_PER_M: Unit = Unit::si("N.s/m", 1, 0, -1, 0);
-const PA: Unit = Unit::si("Pa", 1, -1, -2, 0);
-const PA_S: Unit = Unit::si("Pa.s", 1, -1, -1, 0);
-const W: Unit = Unit::si("W", 1, 2, -3, 0);
-const N_M: Unit = Unit::si("N.m", 1, 2, -2, 0);
 
 const FILM_MODEL: EnumType = EnumType {
     name: "FilmModel",
@@ -125,114 +111,16 @@ const CAVITATION_TYPE: EnumType = EnumType {
     ],
 };
 
-const fn real_parameter(
-    name: &'static str,
-    vr: ValueRef,
-    unit: &'static Unit,
-    start: f64,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        ty: VarType::Real {
-            unit: Some(unit),
-            start: Some(start),
-        },
-        depends_on: &[],
-    }
-}
-
-const fn integer_parameter(
-    name: &'static str,
-    vr: ValueRef,
-    start: i32,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        ty: VarType::Integer { start: Some(start) },
-        depends_on: &[],
-    }
-}
-
-const fn enum_parameter(
-    name: &'static str,
-    vr: ValueRef,
-    declared: &'static EnumType,
-    start: i32,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        ty: VarType::Enumeration {
-            declared,
-            start: Some(start),
-        },
-        depends_on: &[],
-    }
-}
-
-const fn input(
-    name: &'static str,
-    vr: ValueRef,
-    unit: &'static Unit,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        ty: VarType::Real {
-            unit: Some(unit),
-            start: Some(0.0),
-        },
-        depends_on: &[],
-    }
-}
-
-/// A film output; the eccentricity-only ones (eps, h_min) declare only e as dependency.
-const fn output(
-    name: &'static str,
-    vr: ValueRef,
-    unit: Option<&'static Unit>,
-    depends_on: &'static [ValueRef],
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        ty: VarType::Real { unit, start: None },
-        depends_on,
-    }
-}
-
 const E_ONLY: &[ValueRef] = &[E_X, E_Y];
 
 pub const VARIABLES: &[Variable] = &[
-    real_parameter("D", D, &M, 0.020, "Journal diameter"),
-    real_parameter("L", L, &M, 0.010, "Bearing length"),
-    real_parameter("c", C, &M, 20e-6, "Radial clearance"),
+    real_parameter("D", D, Some(&M), 0.020, "Journal diameter"),
+    real_parameter("L", L, Some(&M), 0.010, "Bearing length"),
+    real_parameter("c", C, Some(&M), 20e-6, "Radial clearance"),
     real_parameter(
         "mu",
         MU,
-        &PA_S,
+        Some(&PA_S),
         0.0117,
         "Dynamic viscosity of the lubricant",
     ),
