@@ -3,8 +3,8 @@
 
 use super::integrals::{exact_half_circle, positive_zone_start, RectangleRule};
 use super::kinematics::{force_scale, Frame};
-use super::linearize::{coefficients, GenericForce};
-use super::outputs::{assemble, positive_zone};
+use super::linearize::GenericForce;
+use super::outputs::{positive_zone, Zone};
 use super::Scalar;
 use crate::physics::{
     BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics, Quadrature,
@@ -76,21 +76,23 @@ impl FilmModel for Dynamic {
     }
 
     fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
-        kinematics.validate(&self.geometry)?;
-        let e = [kinematics.eccentricity_m.x, kinematics.eccentricity_m.y];
-        let v = [kinematics.velocity_m_s.x, kinematics.velocity_m_s.y];
-        let frame = Frame::new(&self.geometry, e, v, kinematics.omega_rad_s);
-        let force = self.force(e, v, kinematics.omega_rad_s);
-        let zone = positive_zone(&frame);
-        super::checked(assemble(&self.geometry, kinematics, &frame, force, &zone))
+        super::evaluate(self, kinematics)
     }
 
     fn evaluate_linearized(
         &mut self,
         kinematics: &Kinematics,
     ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        let output = self.evaluate(kinematics)?;
-        let k = super::checked_coefficients(coefficients(self, kinematics))?;
-        Ok((output, k))
+        super::evaluate_linearized(self, kinematics)
+    }
+}
+
+impl super::ShortBearing for Dynamic {
+    fn geometry(&self) -> &BearingGeometry {
+        &self.geometry
+    }
+
+    fn zone(&self, frame: &Frame<f64>) -> Zone {
+        positive_zone(frame)
     }
 }

@@ -3,8 +3,8 @@
 
 use super::integrals::JIntegrals;
 use super::kinematics::{force_scale, sqrt_one_minus_sq, Frame};
-use super::linearize::{coefficients, GenericForce};
-use super::outputs::{assemble, gumbel_zone};
+use super::linearize::GenericForce;
+use super::outputs::{gumbel_zone, Zone};
 use super::Scalar;
 use crate::physics::{
     BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics,
@@ -59,21 +59,23 @@ impl FilmModel for Gumbel {
     }
 
     fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
-        kinematics.validate(&self.geometry)?;
-        let e = [kinematics.eccentricity_m.x, kinematics.eccentricity_m.y];
-        let v = [kinematics.velocity_m_s.x, kinematics.velocity_m_s.y];
-        let frame = Frame::new(&self.geometry, e, v, kinematics.omega_rad_s);
-        let force = self.force(e, v, kinematics.omega_rad_s);
-        let zone = gumbel_zone(&frame);
-        super::checked(assemble(&self.geometry, kinematics, &frame, force, &zone))
+        super::evaluate(self, kinematics)
     }
 
     fn evaluate_linearized(
         &mut self,
         kinematics: &Kinematics,
     ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        let output = self.evaluate(kinematics)?;
-        let k = super::checked_coefficients(coefficients(self, kinematics))?;
-        Ok((output, k))
+        super::evaluate_linearized(self, kinematics)
+    }
+}
+
+impl super::ShortBearing for Gumbel {
+    fn geometry(&self) -> &BearingGeometry {
+        &self.geometry
+    }
+
+    fn zone(&self, frame: &Frame<f64>) -> Zone {
+        gumbel_zone(frame)
     }
 }

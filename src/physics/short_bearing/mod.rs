@@ -32,7 +32,39 @@ use num_dual::DualNum;
 pub(crate) trait Scalar: DualNum<Primitive = f64> + Copy {}
 impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
 
-use crate::physics::{FilmCoefficients, FilmError, FilmOutput};
+use crate::physics::{BearingGeometry, FilmCoefficients, FilmError, FilmOutput, Kinematics};
+use kinematics::Frame;
+use linearize::{coefficients, GenericForce};
+use outputs::{assemble, Zone};
+
+/// What tells the three short-bearing models apart: the force expression (from
+/// [`GenericForce`]) and the pressure zone their derived outputs report.
+pub(crate) trait ShortBearing: GenericForce {
+    fn geometry(&self) -> &BearingGeometry;
+    fn zone(&self, frame: &Frame<f64>) -> Zone;
+}
+
+/// `FilmModel::evaluate` of every short-bearing model.
+fn evaluate<M: ShortBearing>(model: &M, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
+    let geometry = ShortBearing::geometry(model);
+    kinematics.validate(geometry)?;
+    let e = [kinematics.eccentricity_m.x, kinematics.eccentricity_m.y];
+    let v = [kinematics.velocity_m_s.x, kinematics.velocity_m_s.y];
+    let frame = Frame::new(geometry, e, v, kinematics.omega_rad_s);
+    let force = model.force(e, v, kinematics.omega_rad_s);
+    let zone = model.zone(&frame);
+    checked(assemble(geometry, kinematics, &frame, force, &zone))
+}
+
+/// `FilmModel::evaluate_linearized` of every short-bearing model.
+fn evaluate_linearized<M: ShortBearing>(
+    model: &M,
+    kinematics: &Kinematics,
+) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
+    let output = evaluate(model, kinematics)?;
+    let k = checked_coefficients(coefficients(model, kinematics))?;
+    Ok((output, k))
+}
 
 /// Finite inputs can still overflow (|v| near f64::MAX): report that instead of an Inf.
 fn checked(output: FilmOutput) -> Result<FilmOutput, FilmError> {

@@ -2,8 +2,8 @@
 //! (DESIGN.md section 2, model 1; paper Eqs. 8–9).
 
 use super::kinematics::{force_scale, Frame};
-use super::linearize::{coefficients, GenericForce};
-use super::outputs::{assemble, positive_zone};
+use super::linearize::GenericForce;
+use super::outputs::{positive_zone, Zone};
 use super::Scalar;
 use crate::physics::{
     BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics,
@@ -64,24 +64,27 @@ impl FilmModel for Sommerfeld {
     }
 
     fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
-        kinematics.validate(&self.geometry)?;
-        let e = [kinematics.eccentricity_m.x, kinematics.eccentricity_m.y];
-        let v = [kinematics.velocity_m_s.x, kinematics.velocity_m_s.y];
-        let frame = Frame::new(&self.geometry, e, v, kinematics.omega_rad_s);
-        let force = self.force(e, v, kinematics.omega_rad_s);
-        let mut zone = positive_zone(&frame);
-        // Full film: the zone is the whole circle, reported from the maximum film thickness.
-        zone.start = (1.0, 0.0);
-        zone.end = (1.0, 0.0);
-        super::checked(assemble(&self.geometry, kinematics, &frame, force, &zone))
+        super::evaluate(self, kinematics)
     }
 
     fn evaluate_linearized(
         &mut self,
         kinematics: &Kinematics,
     ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        let output = self.evaluate(kinematics)?;
-        let k = super::checked_coefficients(coefficients(self, kinematics))?;
-        Ok((output, k))
+        super::evaluate_linearized(self, kinematics)
+    }
+}
+
+impl super::ShortBearing for Sommerfeld {
+    fn geometry(&self) -> &BearingGeometry {
+        &self.geometry
+    }
+
+    /// Full film: the zone is the whole circle, reported from the maximum film thickness.
+    fn zone(&self, frame: &Frame<f64>) -> Zone {
+        let mut zone = positive_zone(frame);
+        zone.start = (1.0, 0.0);
+        zone.end = (1.0, 0.0);
+        zone
     }
 }
