@@ -77,50 +77,46 @@ fn crank_deg(p: &CommunicationPoint) -> f64 {
     p.q_rad.to_degrees().rem_euclid(360.0)
 }
 
-/// A signal against crank angle, e.g. `h_min` in µm.
-fn against_crank_angle(
+/// One legend entry: a colour and the polylines drawn in it.
+struct Series<'a> {
+    label: &'a str,
+    color: RGBColor,
+    segments: Vec<Vec<(f64, f64)>>,
+}
+
+/// The one chart layout every figure uses: title, labelled axes, series and a legend.
+fn line_chart(
     path: &Path,
+    size: (u32, u32),
     title: &str,
-    y_label: &str,
-    curves: &[Curve],
-    signal: &dyn Fn(&CommunicationPoint) -> f64,
+    (x_desc, x_range): (&str, (f64, f64)),
+    (y_desc, y_range): (&str, (f64, f64)),
+    series: Vec<Series>,
 ) -> PlotResult {
     ensure_font()?;
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let (y0, y1) = range(curves.iter().flat_map(|c| c.samples.iter().map(signal)));
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 22))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d(0.0..360.0, y0..y1)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("crank angle [deg]")
-        .y_desc(y_label)
+        .x_desc(x_desc)
+        .y_desc(y_desc)
         .draw()
         .map_err(err)?;
-    for (i, curve) in curves.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
-        // Split where the crank angle wraps so no line crosses the plot.
-        let mut segment: Vec<(f64, f64)> = Vec::new();
-        let mut segments = Vec::new();
-        for p in curve.samples {
-            let x = crank_deg(p);
-            if segment.last().is_some_and(|&(last, _)| x < last) {
-                segments.push(std::mem::take(&mut segment));
-            }
-            segment.push((x, signal(p)));
-        }
-        segments.push(segment);
-        for (k, points) in segments.into_iter().enumerate() {
-            let series = chart
+    for one in series {
+        let color = one.color;
+        for (k, points) in one.segments.into_iter().enumerate() {
+            let drawn = chart
                 .draw_series(LineSeries::new(points, color.stroke_width(2)))
                 .map_err(err)?;
             if k == 0 {
-                series.label(curve.label).legend(move |(x, y)| {
+                drawn.label(one.label).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                 });
             }
@@ -135,59 +131,80 @@ fn against_crank_angle(
     root.present().map_err(err)
 }
 
+/// A signal against crank angle, e.g. `h_min` in µm.
+fn against_crank_angle(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    curves: &[Curve],
+    signal: &dyn Fn(&CommunicationPoint) -> f64,
+) -> PlotResult {
+    let y_range = range(curves.iter().flat_map(|c| c.samples.iter().map(signal)));
+    let series = curves
+        .iter()
+        .enumerate()
+        .map(|(i, curve)| {
+            // Split where the crank angle wraps so no line crosses the plot.
+            let mut segments = vec![Vec::new()];
+            for p in curve.samples {
+                let x = crank_deg(p);
+                let current = segments.last_mut().expect("never empty");
+                if current.last().is_some_and(|&(last, _)| x < last) {
+                    segments.push(Vec::new());
+                }
+                segments
+                    .last_mut()
+                    .expect("never empty")
+                    .push((x, signal(p)));
+            }
+            Series {
+                label: curve.label,
+                color: COLORS[i % COLORS.len()],
+                segments,
+            }
+        })
+        .collect();
+    line_chart(
+        path,
+        (900, 600),
+        title,
+        ("crank angle [deg]", (0.0, 360.0)),
+        (y_label, y_range),
+        series,
+    )
+}
+
 /// The journal's orbit e/c inside the clearance circle.
 fn orbit(path: &Path, title: &str, clearance_m: f64, curves: &[Curve]) -> PlotResult {
-    ensure_font()?;
-    let root = BitMapBackend::new(path, (700, 700)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-1.1..1.1, -1.1..1.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("e_x / c")
-        .y_desc("e_y / c")
-        .draw()
-        .map_err(err)?;
-    let circle: Vec<(f64, f64)> = (0..=360)
+    let circle = (0..=360)
         .map(|i| {
             let a = (i as f64).to_radians();
             (a.cos(), a.sin())
         })
         .collect();
-    chart
-        .draw_series(LineSeries::new(
-            circle,
-            RGBColor(128, 128, 128).stroke_width(1),
-        ))
-        .map_err(err)?
-        .label("clearance")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    for (i, curve) in curves.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
-        let points = curve
+    let mut series = vec![Series {
+        label: "clearance",
+        color: RGBColor(128, 128, 128),
+        segments: vec![circle],
+    }];
+    series.extend(curves.iter().enumerate().map(|(i, curve)| Series {
+        label: curve.label,
+        color: COLORS[i % COLORS.len()],
+        segments: vec![curve
             .samples
             .iter()
-            .map(|p| (p.e_m.x / clearance_m, p.e_m.y / clearance_m));
-        chart
-            .draw_series(LineSeries::new(points, color.stroke_width(2)))
-            .map_err(err)?
-            .label(curve.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
+            .map(|p| (p.e_m.x / clearance_m, p.e_m.y / clearance_m))
+            .collect()],
+    }));
+    let axis = (-1.1, 1.1);
+    line_chart(
+        path,
+        (700, 700),
+        title,
+        ("e_x / c", axis),
+        ("e_y / c", axis),
+        series,
+    )
 }
 
 /// Writes the four figures of one L/D into `dir`; returns their paths.
