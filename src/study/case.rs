@@ -98,45 +98,50 @@ impl Case {
     /// The master's setup: FMU paths and parameters set by name (DESIGN.md section 4).
     pub fn cosimulation_setup(&self, coupling: Coupling) -> CoSimulationSetup {
         let geometry = crate::physics::BearingGeometry::paper(self.length_to_diameter);
+        // Enumeration values are the FMUs' own (their variable tables are the contract).
+        use crate::fmus::journal_bearing::variables as bearing_fmu;
+        use crate::fmus::slider_crank::variables as crank_fmu;
         let (quadrature, points) = match self.quadrature {
-            Quadrature::Exact => (1, 100),
-            Quadrature::Rectangle { points } => (2, points as i32),
+            Quadrature::Exact => (bearing_fmu::QUADRATURE_EXACT, 100),
+            Quadrature::Rectangle { points } => (bearing_fmu::QUADRATURE_RECTANGLE, points as i32),
         };
         let cavitation = match self.finite.cavitation {
-            Cavitation::Reynolds => 1,
-            Cavitation::Clip => 2,
+            Cavitation::Reynolds => bearing_fmu::CAVITATION_REYNOLDS,
+            Cavitation::Clip => bearing_fmu::CAVITATION_CLIP,
         };
-        let model = ModelChoice::ALL
-            .iter()
-            .position(|m| *m == self.model)
-            .unwrap() as i32
-            + 1;
+        let model = match self.model {
+            ModelChoice::Sommerfeld => bearing_fmu::MODEL_SOMMERFELD,
+            ModelChoice::Gumbel => bearing_fmu::MODEL_GUMBEL,
+            ModelChoice::Dynamic => bearing_fmu::MODEL_DYNAMIC,
+            ModelChoice::Finite => bearing_fmu::MODEL_FINITE,
+        };
+        let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
+        let integer = |name: &str, value: i32| (name.to_string(), Parameter::Integer(value));
         let bearing = vec![
-            ("L".to_string(), Parameter::Real(geometry.length_m)),
-            ("model".to_string(), Parameter::Integer(model)),
-            ("quadrature".to_string(), Parameter::Integer(quadrature)),
-            ("quadrature_points".to_string(), Parameter::Integer(points)),
-            (
-                "n_theta".to_string(),
-                Parameter::Integer(self.finite.n_theta as i32),
-            ),
-            (
-                "n_z".to_string(),
-                Parameter::Integer(self.finite.n_z as i32),
-            ),
-            ("cavitation".to_string(), Parameter::Integer(cavitation)),
+            real("D", geometry.diameter_m),
+            real("L", geometry.length_m),
+            real("c", geometry.clearance_m),
+            real("mu", geometry.viscosity_pa_s),
+            integer("model", model),
+            integer("quadrature", quadrature),
+            integer("quadrature_points", points),
+            integer("n_theta", self.finite.n_theta as i32),
+            integer("n_z", self.finite.n_z as i32),
+            integer("cavitation", cavitation),
         ];
         let m = &self.mechanism;
         let (drive, speed) = match m.drive {
             CrankDrive::Free {
                 initial_speed_rad_s,
-            } => (1, initial_speed_rad_s),
-            CrankDrive::ConstantSpeed { speed_rad_s } => (2, speed_rad_s),
+            } => (crank_fmu::DRIVE_FREE, initial_speed_rad_s),
+            CrankDrive::ConstantSpeed { speed_rad_s } => {
+                (crank_fmu::DRIVE_CONSTANT_SPEED, speed_rad_s)
+            }
         };
         let gravity = match m.gravity_direction {
-            GravityDirection::AlongX => 1,
-            GravityDirection::MinusY => 2,
-            GravityDirection::Off => 3,
+            GravityDirection::AlongX => crank_fmu::GRAVITY_ALONG_X,
+            GravityDirection::MinusY => crank_fmu::GRAVITY_MINUS_Y,
+            GravityDirection::Off => crank_fmu::GRAVITY_OFF,
         };
         let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
         let crank = vec![
@@ -149,8 +154,8 @@ impl Case {
             real("rod_mass", m.rod_mass_kg),
             real("slider_mass", m.slider_mass_kg),
             real("g", m.gravity_m_s2),
-            ("gravity_direction".to_string(), Parameter::Integer(gravity)),
-            ("drive".to_string(), Parameter::Integer(drive)),
+            integer("gravity_direction", gravity),
+            integer("drive", drive),
             real("crank_speed_0", speed),
             real("tolerance", self.integrator_rtol),
         ];

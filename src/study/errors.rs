@@ -18,6 +18,15 @@ pub fn relative_rms(model: &[f64], reference: &[f64]) -> Option<f64> {
     (norm > 0.0).then(|| (difference / norm).sqrt())
 }
 
+/// The samples with crank angle in [from, to] [rad] (both ends included, to rounding).
+pub fn window(samples: &[CommunicationPoint], (from, to): (f64, f64)) -> Vec<CommunicationPoint> {
+    samples
+        .iter()
+        .filter(|p| p.q_rad >= from - 1e-9 && p.q_rad <= to + 1e-9)
+        .copied()
+        .collect()
+}
+
 /// Global errors [%] of (e_x, e_y, F_x, F_y) between two runs sampled at the same crank
 /// angles, over the samples with crank angle in [from_rad, to_rad] (e.g. the 5th revolution).
 pub fn global_errors_percent(
@@ -26,13 +35,10 @@ pub fn global_errors_percent(
     from_rad: f64,
     to_rad: f64,
 ) -> Option<[f64; 4]> {
-    let window = |run: &[CommunicationPoint]| -> Vec<CommunicationPoint> {
-        run.iter()
-            .filter(|p| p.q_rad >= from_rad - 1e-9 && p.q_rad <= to_rad + 1e-9)
-            .copied()
-            .collect()
-    };
-    let (a, b) = (window(model), window(reference));
+    let (a, b) = (
+        window(model, (from_rad, to_rad)),
+        window(reference, (from_rad, to_rad)),
+    );
     let signal = |run: &[CommunicationPoint], k: usize| -> Vec<f64> {
         run.iter()
             .map(|p| [p.e_m.x, p.e_m.y, p.force_n.x, p.force_n.y][k])

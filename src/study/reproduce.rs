@@ -25,6 +25,8 @@ struct Run {
     ld: f64,
     label: String,
     model: ModelChoice,
+    /// The FVM without circumferential flow: Table 8's reference, not in Tables 3-7 or 9.
+    short_bearing_equation: bool,
     coupling: &'static str,
     result: CaseResult,
 }
@@ -33,14 +35,6 @@ struct Run {
 fn compared_window(case: &Case) -> (f64, f64) {
     let last = case.revolutions.floor().max(1.0);
     (TAU * (last - 1.0), TAU * last)
-}
-
-fn window(samples: &[CommunicationPoint], (from, to): (f64, f64)) -> Vec<CommunicationPoint> {
-    samples
-        .iter()
-        .filter(|p| p.q_rad >= from - 1e-9 && p.q_rad <= to + 1e-9)
-        .copied()
-        .collect()
 }
 
 /// Runs the study and writes `results/`: CSV tables, figures and REPORT.md.
@@ -66,6 +60,7 @@ pub fn reproduce(
                 ld,
                 label: model.name().to_string(),
                 model,
+                short_bearing_equation: false,
                 coupling: coupling_name(&case.coupling),
                 result,
             });
@@ -84,6 +79,7 @@ pub fn reproduce(
                 ld,
                 label: "finite (short-bearing equation)".into(),
                 model: ModelChoice::Finite,
+                short_bearing_equation: true,
                 coupling: coupling_name(&case.coupling),
                 result,
             });
@@ -138,7 +134,7 @@ fn write_outputs(
         let ld = ratio_runs[0].ld;
         let reference = ratio_runs
             .iter()
-            .find(|r| r.model == ModelChoice::Finite && r.label == "finite");
+            .find(|r| r.model == ModelChoice::Finite && !r.short_bearing_equation);
         writeln!(report, "### L/D = {key}\n").unwrap();
         writeln!(
             report,
@@ -146,8 +142,9 @@ fn write_outputs(
         )
         .unwrap();
         writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
-        for run in ratio_runs.iter().filter(|r| r.label != "finite") {
-            let ours = reference.and_then(|reference| {
+        // The Finite runs are the references (Tables 3-7, and Table 8 below).
+        for run in ratio_runs.iter().filter(|r| r.model != ModelChoice::Finite) {
+            let ours_row = reference.and_then(|reference| {
                 errors::global_errors_percent(
                     &run.result.samples,
                     &reference.result.samples,
@@ -155,12 +152,7 @@ fn write_outputs(
                     window.1,
                 )
             });
-            let (paper_row, ours_row) = if run.model == ModelChoice::Finite {
-                // The short-bearing FVM run is Table 8's reference for the Dynamic model.
-                continue;
-            } else {
-                (paper::global_error_percent(run.model, ld), ours)
-            };
+            let paper_row = paper::global_error_percent(run.model, ld);
             if let Some(e) = ours_row {
                 writeln!(
                     errors_csv,
@@ -179,10 +171,7 @@ fn write_outputs(
             .unwrap();
         }
         writeln!(report).unwrap();
-        if let Some(short) = ratio_runs
-            .iter()
-            .find(|r| r.label.starts_with("finite (short"))
-        {
+        if let Some(short) = ratio_runs.iter().find(|r| r.short_bearing_equation) {
             if let Some(dynamic) = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic) {
                 let e = errors::global_errors_percent(
                     &dynamic.result.samples,
@@ -222,7 +211,7 @@ fn write_outputs(
             )
             .unwrap();
             let ratio = dynamic.map(|d| r.wall_s / d.result.wall_s);
-            let paper_time = (run.label == run.model.name())
+            let paper_time = (!run.short_bearing_equation)
                 .then(|| paper::run_time_s(run.model, run.ld))
                 .flatten();
             let paper_ratio = paper_time
@@ -250,7 +239,7 @@ fn write_outputs(
     for (key, ratio_runs) in &by_ratio {
         let windows: Vec<(String, Vec<CommunicationPoint>)> = ratio_runs
             .iter()
-            .map(|r| (r.label.clone(), window_of(&r.result.samples, window)))
+            .map(|r| (r.label.clone(), errors::window(&r.result.samples, window)))
             .collect();
         let curves: Vec<plots::Curve> = windows
             .iter()
@@ -275,10 +264,6 @@ fn write_outputs(
     write("timings.csv", &timings_csv)?;
     write("REPORT.md", &report)?;
     Ok(out.join("REPORT.md"))
-}
-
-fn window_of(samples: &[CommunicationPoint], w: (f64, f64)) -> Vec<CommunicationPoint> {
-    window(samples, w)
 }
 
 fn cells(values: Option<[f64; 4]>) -> String {
