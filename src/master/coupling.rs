@@ -128,6 +128,9 @@ pub(super) struct Coupler<'a> {
     bearing: &'a mut Slave,
     crank: &'a mut Slave,
     wiring: Wiring,
+    /// The bearing's radial clearance, read from the FMU, to tell a collapse from other
+    /// failures of the bearing.
+    clearance_m: f64,
     pub stats: CouplingStats,
 }
 
@@ -139,10 +142,14 @@ impl<'a> Coupler<'a> {
     ) -> Result<Self, MasterError> {
         let linearized = matches!(coupling, Coupling::Linearized { .. });
         let wiring = Wiring::new(bearing, crank, linearized)?;
+        let mut clearance_m = [0.0];
+        let c_ref = bearing.real_refs(&["c"])?;
+        bearing.get_reals(&c_ref, &mut clearance_m)?;
         Ok(Self {
             bearing,
             crank,
             wiring,
+            clearance_m: clearance_m[0],
             stats: CouplingStats {
                 smallest_step_s: f64::INFINITY,
                 ..Default::default()
@@ -244,11 +251,13 @@ impl<'a> Coupler<'a> {
         Ok(())
     }
 
-    /// A bearing failure with eps >= 1 is a film collapse; anything else stays as it is.
+    /// A bearing failure with the journal at or past the clearance (eps >= 1) is a film
+    /// collapse; any other failure stays as it is.
     fn diagnose(&self, error: MasterError, t_s: f64, kin: &CrankOutputs) -> MasterError {
-        match error {
-            MasterError::Protocol(_) | MasterError::FmiCall { .. } => self.collapse(t_s, kin),
-            other => other,
+        if kin.e.norm() >= self.clearance_m {
+            self.collapse(t_s, kin)
+        } else {
+            error
         }
     }
 
@@ -296,7 +305,12 @@ impl<'a> Coupler<'a> {
             let outcome = self.crank.do_step(t, h)?;
             let trial = if outcome == StepOutcome::Completed {
                 let next_kin = self.crank_outputs()?;
-                self.bearing_outputs(&next_kin).ok().map(|f| (next_kin, f))
+                match self.bearing_outputs(&next_kin) {
+                    Ok(f) => Some((next_kin, f)),
+                    // The trial step ran the journal into the wall: a smaller step may not.
+                    Err(_) if next_kin.e.norm() >= self.clearance_m => None,
+                    Err(e) => return Err(e),
+                }
             } else {
                 None
             };
