@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use std::path::Path;
 
 use lubejoint::master::{Coupling, MasterError};
-use lubejoint::study::{run_case, Case, CaseCoupling, CaseResult, ModelChoice};
+use lubejoint::study::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 
 fn fmus_present() -> bool {
     let present = Path::new("fmu-build/JournalBearing.fmu").is_file()
@@ -21,25 +21,12 @@ fn run(case: &Case) -> CaseResult {
     run_case(case, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Relative RMS of |e| differences over the samples of the 5th revolution.
+/// Relative RMS of the e difference over the 5th revolution (the paper compares after 4).
 fn orbit_difference(a: &CaseResult, b: &CaseResult) -> f64 {
-    let window = |r: &CaseResult| -> Vec<_> {
-        r.samples
-            .iter()
-            .filter(|p| p.q_rad >= 4.0 * TAU - 1e-9)
-            .map(|p| p.e_m)
-            .collect()
-    };
-    let (wa, wb) = (window(a), window(b));
-    assert_eq!(wa.len(), wb.len(), "both runs sample the same crank angles");
-    assert!(wa.len() >= 360);
-    let difference: f64 = wa
-        .iter()
-        .zip(&wb)
-        .map(|(x, y)| (x - y).norm_squared())
-        .sum();
-    let norm: f64 = wb.iter().map(|y| y.norm_squared()).sum();
-    (difference / norm).sqrt()
+    let window = (4.0 * TAU, 5.0 * TAU);
+    assert!(errors::window(&b.samples, window).len() >= 360);
+    errors::orbit_relative_rms(&a.samples, &b.samples, window)
+        .expect("both runs sample the same crank angles")
 }
 
 #[test]

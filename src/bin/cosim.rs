@@ -1,6 +1,6 @@
 //! `cosim`: run the slider–crank with a lubricated piston pin, coupled through FMI 2.0.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -34,6 +34,35 @@ enum Command {
     /// Reproduce the paper's study: every model at every L/D through the FMUs, the global
     /// errors (Tables 3-8), run times (Table 9) and figures, written to results/.
     Reproduce(ReproduceArgs),
+    /// Measure run times side by side: each case through the FMUs (linearized coupling) and
+    /// monolithic, rounds interleaved; prints the FMI overhead and the ratio to the Dynamic
+    /// model, and writes bench.csv and bench.md.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Directory for bench.csv and bench.md
+    #[arg(long, default_value = "results")]
+    out_dir: PathBuf,
+    /// L/D ratios (comma-separated)
+    #[arg(long, value_delimiter = ',', default_values_t = [0.2, 0.5])]
+    ld: Vec<f64>,
+    /// Models (comma-separated)
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [ModelArg::Dynamic, ModelArg::Finite])]
+    model: Vec<ModelArg>,
+    /// Crank revolutions per run
+    #[arg(long, default_value_t = 5.0)]
+    revolutions: f64,
+    /// Runs of each case (the median is reported)
+    #[arg(long, default_value_t = 5)]
+    rounds: usize,
+    /// The bearing FMU
+    #[arg(long, default_value = "fmu-build/JournalBearing.fmu")]
+    bearing_fmu: PathBuf,
+    /// The mechanism FMU
+    #[arg(long, default_value = "fmu-build/SliderCrank.fmu")]
+    crank_fmu: PathBuf,
 }
 
 #[derive(Args)]
@@ -56,9 +85,13 @@ struct ReproduceArgs {
     /// The mechanism FMU
     #[arg(long, default_value = "fmu-build/SliderCrank.fmu")]
     crank_fmu: PathBuf,
+    /// Skip the coupling-fidelity section (each coupling against the monolithic run, with a
+    /// scan of the zoh step); saves about a minute
+    #[arg(long)]
+    no_fidelity: bool,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum ModelArg {
     /// Infinitely short bearing, full film (pressure integrated over 2 pi)
     Sommerfeld,
@@ -68,6 +101,17 @@ enum ModelArg {
     Dynamic,
     /// Full 2-D Reynolds equation by finite volumes, p >= 0
     Finite,
+}
+
+impl From<ModelArg> for ModelChoice {
+    fn from(model: ModelArg) -> Self {
+        match model {
+            ModelArg::Sommerfeld => ModelChoice::Sommerfeld,
+            ModelArg::Gumbel => ModelChoice::Gumbel,
+            ModelArg::Dynamic => ModelChoice::Dynamic,
+            ModelArg::Finite => ModelChoice::Finite,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -210,13 +254,7 @@ impl RunArgs {
         if self.rectangle_points == 0 {
             return Err("--rectangle-points must be at least 1".into());
         }
-        let model = match self.model {
-            ModelArg::Sommerfeld => ModelChoice::Sommerfeld,
-            ModelArg::Gumbel => ModelChoice::Gumbel,
-            ModelArg::Dynamic => ModelChoice::Dynamic,
-            ModelArg::Finite => ModelChoice::Finite,
-        };
-        let mut case = Case::paper(model, self.ld);
+        let mut case = Case::paper(self.model.into(), self.ld);
         case.quadrature = match self.quadrature {
             QuadratureArg::Exact => Quadrature::Exact,
             QuadratureArg::Rectangle => Quadrature::Rectangle {
@@ -282,8 +320,11 @@ fn run(args: &RunArgs) -> Result<(), String> {
     bar.finish_and_clear();
     let result = result?;
     write_csv(&args.out, &result.samples).map_err(|e| e.to_string())?;
+    let reversals = result
+        .force_reversals
+        .map_or(String::new(), |n| format!(", {n} force reversals"));
     eprintln!(
-        "{} samples written to {} ({} steps, {} force evaluations, {:.2} s wall)",
+        "{} samples written to {} ({} steps, {} force evaluations{reversals}, {:.2} s wall)",
         result.samples.len(),
         args.out.display(),
         result.steps,
@@ -293,15 +334,31 @@ fn run(args: &RunArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
-    positive("revolutions", args.revolutions)?;
-    for &ld in &args.ld {
+/// The paper's case as the template of a multi-case command, after checking its options.
+fn study_template(
+    revolutions: f64,
+    ratios: &[f64],
+    bearing_fmu: &Path,
+    crank_fmu: &Path,
+) -> Result<Case, String> {
+    positive("revolutions", revolutions)?;
+    for &ld in ratios {
         positive("ld", ld)?;
     }
     let mut template = Case::paper(ModelChoice::Dynamic, 0.5);
-    template.revolutions = args.revolutions;
-    template.bearing_fmu = args.bearing_fmu.clone();
-    template.crank_fmu = args.crank_fmu.clone();
+    template.revolutions = revolutions;
+    template.bearing_fmu = bearing_fmu.to_path_buf();
+    template.crank_fmu = crank_fmu.to_path_buf();
+    Ok(template)
+}
+
+fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
+    let mut template = study_template(
+        args.revolutions,
+        &args.ld,
+        &args.bearing_fmu,
+        &args.crank_fmu,
+    )?;
     template.coupling = match args.coupling {
         CouplingArg::Zoh => CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: 1e-7 }),
         CouplingArg::Linearized => CaseCoupling::Fmi(Coupling::linearized_default()),
@@ -312,6 +369,7 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
         ratios: args.ld.clone(),
         models: ModelChoice::ALL.to_vec(),
         template,
+        fidelity: !args.no_fidelity,
     };
     let end_s = options.template.end_time_s();
     let bar = progress_bar(end_s);
@@ -326,12 +384,43 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     Ok(())
 }
 
+fn bench(args: &BenchArgs) -> Result<(), String> {
+    let template = study_template(
+        args.revolutions,
+        &args.ld,
+        &args.bearing_fmu,
+        &args.crank_fmu,
+    )?;
+    let options = study::bench::BenchOptions {
+        template,
+        models: args.model.iter().map(|&m| m.into()).collect(),
+        ratios: args.ld.clone(),
+        rounds: args.rounds,
+    };
+    let rows = study::bench::benchmark(&options, &mut |round| {
+        eprintln!("round {} of {}", round + 1, args.rounds)
+    })
+    .map_err(|e| e.to_string())?;
+    let table = study::bench::markdown(&rows);
+    println!("{table}");
+    std::fs::create_dir_all(&args.out_dir)
+        .and_then(|_| std::fs::write(args.out_dir.join("bench.csv"), study::bench::csv(&rows)))
+        .and_then(|_| std::fs::write(args.out_dir.join("bench.md"), &table))
+        .map_err(|e| format!("cannot write to {}: {e}", args.out_dir.display()))?;
+    eprintln!(
+        "bench.csv and bench.md written to {}",
+        args.out_dir.display()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let outcome = match &cli.command {
         Command::Run(args) => run(args),
         Command::Reproduce(args) => reproduce(args),
+        Command::Bench(args) => bench(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

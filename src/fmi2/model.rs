@@ -5,7 +5,7 @@
 //! state (causality, variability, FMI state machine), so a model only maps value references to
 //! its fields and computes.
 
-use super::variables::{ModelInfo, ValueRef};
+use super::variables::{Access, ModelInfo, ValueRef};
 use serde::{de::DeserializeOwned, Serialize};
 
 /// Why a communication step did not complete.
@@ -29,6 +29,13 @@ pub trait CoSimModel: Default + Clone + Send + Serialize + DeserializeOwned + 's
 
     fn get_real(&mut self, vr: ValueRef) -> Result<f64, String>;
     fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String>;
+
+    /// Called once per fmi2GetXXX with every requested reference (already checked), before
+    /// they are read one by one: a model whose outputs come from one costly computation can
+    /// choose the computation that serves the whole request (e.g. forces together with their
+    /// derivatives) instead of discovering the need value by value. Errors surface through
+    /// the reads that follow.
+    fn prepare_get(&mut self, _access: Access, _vrs: &[ValueRef]) {}
 
     /// Integers and enumerations.
     fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String> {
@@ -79,6 +86,7 @@ pub trait CoSimModel: Default + Clone + Send + Serialize + DeserializeOwned + 's
 /// Implemented for every `CoSimModel`; models never implement it themselves.
 pub trait ModelObject: Send {
     fn info(&self) -> &'static ModelInfo;
+    fn prepare_get(&mut self, access: Access, vrs: &[ValueRef]);
     fn get_real(&mut self, vr: ValueRef) -> Result<f64, String>;
     fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String>;
     fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String>;
@@ -118,6 +126,9 @@ fn encode<T: Serialize>(value: &T) -> Result<Vec<u8>, String> {
 impl<M: CoSimModel> ModelObject for M {
     fn info(&self) -> &'static ModelInfo {
         M::INFO
+    }
+    fn prepare_get(&mut self, access: Access, vrs: &[ValueRef]) {
+        CoSimModel::prepare_get(self, access, vrs)
     }
     fn get_real(&mut self, vr: ValueRef) -> Result<f64, String> {
         CoSimModel::get_real(self, vr)

@@ -150,19 +150,19 @@ pub struct ModelInfo {
 }
 
 impl ModelInfo {
-    /// The variable with value reference `vr` in access family `access` (FMI 2.0 value
-    /// references are unique per base type only).
+    /// The variable with value reference `vr` in access family `access`.
+    ///
+    /// Every table lists its variables by strictly increasing value reference (checked by a
+    /// test over the registry), so value references are unique across types and a lookup is a
+    /// binary search: fmi2Get/SetReal calls it for every element on every step.
     pub fn variable(&self, access: Access, vr: ValueRef) -> Option<&'static Variable> {
-        self.variables
-            .iter()
-            .find(|v| v.vr == vr && v.ty.access() == access)
+        let variables: &'static [Variable] = self.variables;
+        self.index_of(access, vr).map(|index| &variables[index - 1])
     }
 
     /// 1-based index in `<ModelVariables>`, as ModelStructure refers to variables.
     pub fn index_of(&self, access: Access, vr: ValueRef) -> Option<usize> {
-        self.variables
-            .iter()
-            .position(|v| v.vr == vr && v.ty.access() == access)
-            .map(|i| i + 1)
+        let i = self.variables.binary_search_by_key(&vr, |v| v.vr).ok()?;
+        (self.variables[i].ty.access() == access).then_some(i + 1)
     }
 }

@@ -23,3 +23,27 @@ pub fn find_by_identifier(model_identifier: &str) -> Option<&'static ModelInfo> 
         .map(|entry| entry.info)
         .find(|info| info.model_identifier == model_identifier)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::REGISTRY;
+
+    #[test]
+    fn variable_tables_are_sorted_by_value_reference() {
+        // ModelInfo::variable looks value references up by binary search.
+        for entry in REGISTRY {
+            let variables = entry.info.variables;
+            for pair in variables.windows(2) {
+                assert!(
+                    pair[0].vr < pair[1].vr,
+                    "{}: {} (vr {}) must come before {} (vr {})",
+                    entry.info.model_identifier,
+                    pair[1].name,
+                    pair[1].vr,
+                    pair[0].name,
+                    pair[0].vr
+                );
+            }
+        }
+    }
+}

@@ -47,6 +47,11 @@ const BEARING_EXTRA: [&str; 2] = ["eps", "h_min"];
 const REFERENCES: [&str; 4] = ["e_x_ref", "e_y_ref", "v_x_ref", "v_y_ref"];
 const OMEGA_TERMS: [&str; 3] = ["dF_x_domega", "dF_y_domega", "omega_ref"];
 
+const ZOH_ADVICE: &str = "a held force is explicit in the squeeze-film damping: use a smaller \
+     step or the linearized coupling";
+const LINEARIZED_ADVICE: &str = "it did so even with the smallest communication step \
+     (the film cannot carry this load: check the bearing parameters)";
+
 /// Value references resolved once, so the step loop works with numbers only.
 struct Wiring {
     crank_out: Vec<u32>,
@@ -122,6 +127,10 @@ pub struct CouplingStats {
     pub force_evaluations: usize,
     pub smallest_step_s: f64,
     pub largest_step_s: f64,
+    /// Communication steps whose force increment reverses the previous one
+    /// (ΔF_n · ΔF_{n−1} < 0): a smooth solution reverses only at the extrema of F, a coupling
+    /// beyond its stability limit at nearly every step while the film is thin.
+    pub force_reversals: usize,
 }
 
 pub(super) struct Coupler<'a> {
@@ -131,6 +140,7 @@ pub(super) struct Coupler<'a> {
     /// The bearing's radial clearance, read from the FMU, to tell a collapse from other
     /// failures of the bearing.
     clearance_m: f64,
+    last_force_increment: Vector2<f64>,
     pub stats: CouplingStats,
 }
 
@@ -150,6 +160,7 @@ impl<'a> Coupler<'a> {
             crank,
             wiring,
             clearance_m: clearance_m[0],
+            last_force_increment: Vector2::zeros(),
             stats: CouplingStats {
                 smallest_step_s: f64::INFINITY,
                 ..Default::default()
@@ -205,11 +216,12 @@ impl<'a> Coupler<'a> {
         }
     }
 
-    fn collapse(&self, t_s: f64, kin: &CrankOutputs) -> MasterError {
+    fn collapse(&self, t_s: f64, kin: &CrankOutputs, advice: &'static str) -> MasterError {
         MasterError::FilmCollapse {
             t_s,
             e_m: [kin.e.x, kin.e.y],
             v_m_s: [kin.v.x, kin.v.y],
+            advice,
         }
     }
 
@@ -234,18 +246,19 @@ impl<'a> Coupler<'a> {
             let force = [film.force.x, film.force.y];
             self.crank.set_reals(&self.wiring.crank_force, &force)?;
             if self.crank.do_step(t, h)? == StepOutcome::Discarded {
-                return Err(self.collapse(t, &kin));
+                return Err(self.collapse(t, &kin, ZOH_ADVICE));
             }
             if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
-                return Err(self.collapse(t, &kin));
+                return Err(self.collapse(t, &kin, ZOH_ADVICE));
             }
             t = if n + 1 == steps { end_s } else { t + h };
             kin = self.crank_outputs()?;
-            film = match self.bearing_outputs(&kin) {
+            let next_film = match self.bearing_outputs(&kin) {
                 Ok(f) => f,
-                Err(e) => return Err(self.diagnose(e, t, &kin)),
+                Err(e) => return Err(self.diagnose(e, t, &kin, ZOH_ADVICE)),
             };
-            self.note_step(h);
+            self.note_step(h, &film, &next_film);
+            film = next_film;
             record(Self::point(t, &kin, &film));
         }
         Ok(())
@@ -253,15 +266,26 @@ impl<'a> Coupler<'a> {
 
     /// A bearing failure with the journal at or past the clearance (eps >= 1) is a film
     /// collapse; any other failure stays as it is.
-    fn diagnose(&self, error: MasterError, t_s: f64, kin: &CrankOutputs) -> MasterError {
+    fn diagnose(
+        &self,
+        error: MasterError,
+        t_s: f64,
+        kin: &CrankOutputs,
+        advice: &'static str,
+    ) -> MasterError {
         if kin.e.norm() >= self.clearance_m {
-            self.collapse(t_s, kin)
+            self.collapse(t_s, kin, advice)
         } else {
             error
         }
     }
 
-    fn note_step(&mut self, h: f64) {
+    fn note_step(&mut self, h: f64, previous: &BearingOutputs, next: &BearingOutputs) {
+        let increment = next.force - previous.force;
+        if increment.dot(&self.last_force_increment) < 0.0 {
+            self.stats.force_reversals += 1;
+        }
+        self.last_force_increment = increment;
         self.stats.accepted_steps += 1;
         self.stats.smallest_step_s = self.stats.smallest_step_s.min(h);
         self.stats.largest_step_s = self.stats.largest_step_s.max(h);
@@ -319,7 +343,7 @@ impl<'a> Coupler<'a> {
                 self.reject(&kin)?;
                 h *= 0.25;
                 if h < min_step_s {
-                    return Err(self.collapse(t, &kin));
+                    return Err(self.collapse(t, &kin, LINEARIZED_ADVICE));
                 }
                 continue;
             };
@@ -337,9 +361,9 @@ impl<'a> Coupler<'a> {
                 continue;
             }
             if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
-                return Err(self.collapse(t, &kin));
+                return Err(self.collapse(t, &kin, LINEARIZED_ADVICE));
             }
-            self.note_step(h);
+            self.note_step(h, &film, &next_film);
             t = if end_s - (t + h) < 1e-12 * end_s {
                 end_s
             } else {

@@ -29,14 +29,16 @@ pub enum MasterError {
         status: String,
     },
     #[error(
-        "film collapse at t = {t_s:.9} s: the step from e = ({:.4e}, {:.4e}) m, \
-         v = ({:.4e}, {:.4e}) m/s could not be completed even with the smallest step",
+        "film collapse near t = {t_s:.9} s (state e = ({:.4e}, {:.4e}) m, \
+         v = ({:.4e}, {:.4e}) m/s): the journal reached the clearance; {advice}",
         e_m[0], e_m[1], v_m_s[0], v_m_s[1]
     )]
     FilmCollapse {
         t_s: f64,
         e_m: [f64; 2],
         v_m_s: [f64; 2],
+        /// What the user can change: it depends on the coupling that failed.
+        advice: &'static str,
     },
     #[error("invalid setting {name} = {value}: {reason}")]
     InvalidSetting {

@@ -180,5 +180,8 @@ pub struct CaseResult {
     /// Communication steps (co-simulation) or integrator steps (monolithic).
     pub steps: usize,
     pub force_evaluations: usize,
+    /// Force reversals between communication steps (co-simulation only; see
+    /// [`crate::master::CouplingStats::force_reversals`]).
+    pub force_reversals: Option<usize>,
     pub wall_s: f64,
 }

@@ -51,6 +51,31 @@ pub fn global_errors_percent(
     Some(out)
 }
 
+/// Relative RMS of the eccentricity vector, sqrt(Σ|e − e_ref|² / Σ|e_ref|²), over the samples
+/// with crank angle in `window` [rad]; `None` when the runs do not sample the same angles.
+pub fn orbit_relative_rms(
+    model: &[CommunicationPoint],
+    reference: &[CommunicationPoint],
+    window_rad: (f64, f64),
+) -> Option<f64> {
+    let (a, b) = (window(model, window_rad), window(reference, window_rad));
+    let same_angles = a.len() == b.len()
+        && !a.is_empty()
+        && a.iter()
+            .zip(&b)
+            .all(|(p, r)| (p.q_rad - r.q_rad).abs() < 1e-6);
+    if !same_angles {
+        return None;
+    }
+    let difference: f64 = a
+        .iter()
+        .zip(&b)
+        .map(|(p, r)| (p.e_m - r.e_m).norm_squared())
+        .sum();
+    let norm: f64 = b.iter().map(|r| r.e_m.norm_squared()).sum();
+    (norm > 0.0).then(|| (difference / norm).sqrt())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -63,5 +88,34 @@ mod tests {
         assert!((relative_rms(&model, &reference).unwrap() - 0.1).abs() < 1e-12);
         assert_eq!(relative_rms(&model[..3], &reference), None);
         assert_eq!(relative_rms(&[1.0], &[0.0]), None);
+    }
+
+    #[test]
+    fn orbit_error_of_a_scaled_orbit_is_the_scale_error() {
+        // e = 1.05 × e_ref at every angle ⇒ exactly 5 %; a shifted sampling is refused.
+        let orbit = |scale: f64, shift: f64| -> Vec<CommunicationPoint> {
+            (0..50)
+                .map(|i| {
+                    let q = 0.1 * i as f64 + shift;
+                    CommunicationPoint {
+                        t_s: q,
+                        q_rad: q,
+                        q_dot_rad_s: 1.0,
+                        e_m: nalgebra::Vector2::new(q.cos(), 0.5 * q.sin()) * scale,
+                        v_m_s: nalgebra::Vector2::zeros(),
+                        omega_rad_s: 0.0,
+                        force_n: nalgebra::Vector2::zeros(),
+                        eps: 0.0,
+                        h_min_m: 0.0,
+                    }
+                })
+                .collect()
+        };
+        let error = orbit_relative_rms(&orbit(1.05, 0.0), &orbit(1.0, 0.0), (0.0, 10.0));
+        assert!((error.unwrap() - 0.05).abs() < 1e-12);
+        assert_eq!(
+            orbit_relative_rms(&orbit(1.0, 0.05), &orbit(1.0, 0.0), (0.0, 10.0)),
+            None
+        );
     }
 }

@@ -1,7 +1,9 @@
 //! The paper's study: cases, the global error of its Eq. 26, tables, figures and the report.
 
+pub mod bench;
 mod case;
 pub mod errors;
+pub mod fidelity;
 pub mod paper;
 pub mod plots;
 mod reproduce;
@@ -24,6 +26,7 @@ pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult
                 samples: result.samples,
                 steps: result.stats.accepted_steps,
                 force_evaluations: result.stats.force_evaluations,
+                force_reversals: Some(result.stats.force_reversals),
                 wall_s: start.elapsed().as_secs_f64(),
             })
         }
@@ -77,6 +80,7 @@ mod monolithic {
             samples,
             steps: series.stats.accepted_steps as usize,
             force_evaluations: series.stats.force_evaluations as usize,
+            force_reversals: None,
             wall_s: start.elapsed().as_secs_f64(),
         })
     }

@@ -6,6 +6,7 @@ use std::f64::consts::TAU;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use super::fidelity::{self, FidelityRow};
 use super::{errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 use crate::master::{CommunicationPoint, Coupling, MasterError};
 use crate::physics::BearingGeometry;
@@ -18,6 +19,24 @@ pub struct StudyOptions {
     pub models: Vec<ModelChoice>,
     /// A template for every case (FMU paths, revolutions, sampling, tolerances).
     pub template: Case,
+    /// Also compare the couplings with the monolithic run (Dynamic and Finite at L/D 0.2 and
+    /// 0.5, with a `zoh` step scan): about a minute more.
+    pub fidelity: bool,
+}
+
+/// The `zoh` steps scanned for the fidelity section [s], largest first.
+const ZOH_STEPS_S: [f64; 11] = [
+    2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8,
+];
+
+/// Longest `zoh` run of the scan, in communication steps: a Finite step costs ~150 µs, a
+/// Dynamic one ~4 µs. The Finite scan stops early: at each step it tracks the Dynamic scan
+/// closely (the instability is the squeeze damping's, which both models share).
+fn zoh_step_budget(model: ModelChoice) -> usize {
+    match model {
+        ModelChoice::Finite => 80_000,
+        _ => 15_000_000,
+    }
 }
 
 /// One finished run of the study.
@@ -86,7 +105,27 @@ pub fn reproduce(
         }
     }
     let window = compared_window(&options.template);
-    let report = write_outputs(out, options, &runs, window)?;
+    let mut fidelity_rows = Vec::new();
+    if options.fidelity {
+        for model in [ModelChoice::Dynamic, ModelChoice::Finite] {
+            for ld in [0.2, 0.5] {
+                on_case(&format!(
+                    "coupling fidelity of {} at L/D = {ld}",
+                    model.name()
+                ));
+                fidelity_rows.extend(fidelity::compare_couplings(
+                    &options.template,
+                    model,
+                    ld,
+                    window,
+                    &ZOH_STEPS_S,
+                    zoh_step_budget(model),
+                    progress,
+                )?);
+            }
+        }
+    }
+    let report = write_outputs(out, options, &runs, &fidelity_rows, window)?;
     Ok(report)
 }
 
@@ -109,6 +148,7 @@ fn write_outputs(
     out: &Path,
     options: &StudyOptions,
     runs: &[Run],
+    fidelity_rows: &[FidelityRow],
     window: (f64, f64),
 ) -> Result<PathBuf, MasterError> {
     let mut errors_csv = String::from("ld,model,eps_x,eps_y,F_x,F_y\n");
@@ -235,6 +275,11 @@ fn write_outputs(
     }
     writeln!(report).unwrap();
 
+    if !fidelity_rows.is_empty() {
+        writeln!(report, "## Co-simulation fidelity\n").unwrap();
+        writeln!(report, "{}", fidelity::markdown(fidelity_rows)).unwrap();
+    }
+
     writeln!(report, "## Figures (5th revolution)\n").unwrap();
     for (key, ratio_runs) in &by_ratio {
         let windows: Vec<(String, Vec<CommunicationPoint>)> = ratio_runs
@@ -262,6 +307,9 @@ fn write_outputs(
     };
     write("global_errors.csv", &errors_csv)?;
     write("timings.csv", &timings_csv)?;
+    if !fidelity_rows.is_empty() {
+        write("fidelity.csv", &fidelity::csv(fidelity_rows))?;
+    }
     write("REPORT.md", &report)?;
     Ok(out.join("REPORT.md"))
 }

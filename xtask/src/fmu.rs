@@ -176,8 +176,13 @@ pub fn reproduce(extra: &[String]) -> Result {
         &["fonts-dejavu-core"],
         "the figures' text needs a TrueType font",
     )?;
+    cosim("reproduce", extra)
+}
+
+/// `cosim <subcommand> <extra>` from the release build, in the workspace root.
+pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
     run(cargo()
         .current_dir(root())
-        .args(["run", "--release", "--bin", "cosim", "--", "reproduce"])
+        .args(["run", "--release", "--bin", "cosim", "--", subcommand])
         .args(extra))
 }

@@ -5,6 +5,8 @@
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `test`     `fmu`, `validate`, then `cargo test --release` with the FMU tests required to run
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
+//! * `bench`    `fmu`, then `cosim bench` (run times through the FMUs and monolithic, side by
+//!   side; the physics kernels have criterion benches: `cargo bench`)
 //!
 //! One library binary serves every FMU (it dispatches on the GUID), so packaging copies the
 //! same `.so` under each FMU's modelIdentifier. The list of FMUs comes from the library itself
@@ -38,8 +40,9 @@ fn main() -> ExitCode {
             .and_then(|_| validate::validate())
             .and_then(|_| fmu::cargo_test(&args[1..])),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
+        Some("bench") => fmu::build_fmus().and_then(|_| fmu::cosim("bench", &args[1..])),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | reproduce [cosim reproduce args]"
+            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | reproduce [cosim reproduce args] | bench [cosim bench args]"
                 .into(),
         ),
     };

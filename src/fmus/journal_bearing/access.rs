@@ -2,10 +2,19 @@
 
 use super::variables::*;
 use super::{Evaluation, Failure, JournalBearing};
-use crate::fmi2::{CoSimModel, ModelInfo, StepError, ValueRef};
+use crate::fmi2::{Access, CoSimModel, ModelInfo, StepError, ValueRef};
 
 impl CoSimModel for JournalBearing {
     const INFO: &'static ModelInfo = &INFO;
+
+    /// A request that includes K or C is served by one linearised evaluation, F included;
+    /// reading F first would otherwise cost a second, plain solve of the film.
+    fn prepare_get(&mut self, access: Access, vrs: &[ValueRef]) {
+        if access == Access::Real && vrs.iter().any(|vr| (K_XX..=C_YY).contains(vr)) {
+            // A failure is cached and reported by the reads that follow.
+            let _ = self.linearized();
+        }
+    }
 
     fn get_real(&mut self, vr: ValueRef) -> Result<f64, String> {
         let p = &self.parameters;
@@ -66,8 +75,13 @@ impl CoSimModel for JournalBearing {
             OMEGA => &mut self.omega_rad_s,
             _ => return Err(format!("real value reference {vr} cannot be set")),
         };
-        *slot = value;
-        self.invalidate(vr);
+        // Masters set every input at every step; an unchanged value (e.g. after
+        // fmi2SetFMUstate, which restores inputs and the evaluation together) keeps the cached
+        // evaluation, which for the Finite model is a whole Reynolds solve.
+        if slot.to_bits() != value.to_bits() {
+            *slot = value;
+            self.invalidate(vr);
+        }
         Ok(())
     }
 
