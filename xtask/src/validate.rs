@@ -1,30 +1,37 @@
-//! `cargo xtask validate`: fmpy's validator on every FMU in fmu-build.
+//! The project-local Python environment, and `cargo xtask validate`: fmpy's validator on
+//! every FMU in fmu-build.
 
 use crate::system::{ensure_debian_packages, run};
 use crate::{root, Result};
 use std::path::PathBuf;
 use std::process::Command;
 
-/// Pinned so that validation results do not change under us.
-const FMPY: &str = "fmpy==0.3.32";
+/// The harness's pinned Python requirements (fmpy, numpy, pytest and theirs).
+fn requirements() -> PathBuf {
+    root().join("tests/fmpy/requirements.txt")
+}
 
-/// The project-local virtual environment (git-ignored), created on first use.
-fn venv() -> Result<PathBuf> {
+/// A copy of the requirements the venv was last installed from: when the file changes, the
+/// venv is brought up to date again.
+const STAMP: &str = "lubejoint-requirements.txt";
+
+/// The project-local virtual environment (git-ignored), created on first use, with
+/// `tests/fmpy/requirements.txt` installed.
+pub fn venv() -> Result<PathBuf> {
     let venv = root().join(".venv");
     let python = venv.join("bin/python");
-    let has_fmpy = |python: &PathBuf| {
-        Command::new(python)
-            .args([
-                "-c",
-                "import importlib.metadata as m; print(m.version('fmpy'))",
-            ])
+    let requirements_path = requirements();
+    let wanted = std::fs::read(&requirements_path)
+        .map_err(|e| format!("cannot read {}: {e}", requirements_path.display()))?;
+    let stamp = venv.join(STAMP);
+    let python_runs = || {
+        Command::new(&python)
+            .args(["-c", "import sys"])
             .output()
-            .map(|out| {
-                out.status.success() && FMPY.ends_with(String::from_utf8_lossy(&out.stdout).trim())
-            })
+            .map(|out| out.status.success())
             .unwrap_or(false)
     };
-    if python.exists() && has_fmpy(&python) {
+    if std::fs::read(&stamp).ok().as_ref() == Some(&wanted) && python_runs() {
         return Ok(venv);
     }
     let venv_works = Command::new("python3")
@@ -35,15 +42,23 @@ fn venv() -> Result<PathBuf> {
     if !venv_works {
         ensure_debian_packages(
             &["python3", "python3-venv"],
-            "the fmpy validator runs in a venv",
+            "the fmpy validator and test harness run in a venv",
         )?;
     }
-    if !python.exists() {
+    if !python_runs() {
         eprintln!("xtask: creating {}", venv.display());
         run(Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
     }
-    eprintln!("xtask: installing {FMPY} into {}", venv.display());
-    run(Command::new(&python).args(["-m", "pip", "install", "--quiet", FMPY]))?;
+    eprintln!(
+        "xtask: installing {} into {}",
+        requirements_path.display(),
+        venv.display()
+    );
+    run(Command::new(&python)
+        .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
+        .arg(&requirements_path))?;
+    std::fs::write(&stamp, &wanted)
+        .map_err(|e| format!("cannot write {}: {e}", stamp.display()))?;
     Ok(venv)
 }
 

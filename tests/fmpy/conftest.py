@@ -1,0 +1,104 @@
+"""Fixtures of the fmpy harness: where the FMUs and the Rust master are, and a report of the
+numbers the tests measured, printed at the end of the run."""
+
+import os
+import pathlib
+import subprocess
+import time
+
+import pytest
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+
+_REPORT = []
+
+
+def report(line):
+    """Adds a line to the harness report printed after the test summary."""
+    _REPORT.append(line)
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _REPORT:
+        terminalreporter.section("fmpy harness report")
+        for line in _REPORT:
+            terminalreporter.write_line(line)
+
+
+@pytest.fixture(scope="session")
+def harness_report():
+    """`harness_report(line)` adds a line to the report printed at the end of the run."""
+    return report
+
+
+def _required_file(variable, default, hint):
+    path = pathlib.Path(os.environ.get(variable) or default)
+    if not path.is_file():
+        pytest.fail(f"{path} does not exist ({hint}; or set {variable})", pytrace=False)
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmu_dir():
+    return pathlib.Path(os.environ.get("LUBEJOINT_FMU_DIR") or ROOT / "fmu-build")
+
+
+@pytest.fixture(scope="session")
+def bearing_fmu(fmu_dir):
+    return _required_file("LUBEJOINT_BEARING_FMU", fmu_dir / "JournalBearing.fmu",
+                          "run `cargo xtask fmu`")
+
+
+@pytest.fixture(scope="session")
+def crank_fmu(fmu_dir):
+    return _required_file("LUBEJOINT_CRANK_FMU", fmu_dir / "SliderCrank.fmu",
+                          "run `cargo xtask fmu`")
+
+
+@pytest.fixture(scope="session")
+def cosim():
+    """The Rust master's CLI (`cargo xtask test` sets LUBEJOINT_COSIM)."""
+    return _required_file("LUBEJOINT_COSIM", ROOT / "target/release/cosim",
+                          "run `cargo build --release --bin cosim`")
+
+
+@pytest.fixture(scope="session")
+def run_cosim(cosim, bearing_fmu, crank_fmu, tmp_path_factory):
+    """Runs `cosim run <args>` into a CSV in a temporary directory and returns its columns
+    (a NumPy structured array); each distinct argument list runs once per session."""
+    import numpy as np
+
+    cache = {}
+
+    def run(*args):
+        if args in cache:
+            return cache[args]
+        out = tmp_path_factory.mktemp("cosim") / "run.csv"
+        command = [str(cosim), "run", *args, "--bearing-fmu", str(bearing_fmu),
+                   "--crank-fmu", str(crank_fmu), "--out", str(out)]
+        started = time.perf_counter()
+        done = subprocess.run(command, capture_output=True, text=True)
+        wall = time.perf_counter() - started
+        assert done.returncode == 0, f"{' '.join(command)} failed:\n{done.stderr}"
+        report(f"rust master: cosim run {' '.join(args)}: {wall:.1f} s wall")
+        cache[args] = np.genfromtxt(out, delimiter=",", names=True)
+        return cache[args]
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def bearing(bearing_fmu, tmp_path_factory):
+    """JournalBearing.fmu read and extracted once (fmu_tools.Fmu)."""
+    from fmu_tools import Fmu
+
+    return Fmu(bearing_fmu, tmp_path_factory.mktemp("JournalBearing"))
+
+
+@pytest.fixture(scope="session")
+def crank(crank_fmu, tmp_path_factory):
+    """SliderCrank.fmu read and extracted once (fmu_tools.Fmu)."""
+    from fmu_tools import Fmu
+
+    return Fmu(crank_fmu, tmp_path_factory.mktemp("SliderCrank"))

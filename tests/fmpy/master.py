@@ -1,0 +1,104 @@
+"""A co-simulation master in Python over fmpy's FMU2Slave: fixed-step Gauss-Seidel with the
+film force held over each step (zero-order hold), the plain scheme of DESIGN.md section 6.
+
+It couples the FMUs by variable name exactly as the Rust master does (src/master/coupling.rs):
+at a communication point t the crank's e, v, omega go to the bearing, whose F goes to the
+crank; then the crank steps t -> t + H with F held (its linearisation inputs K, C stay at their
+start value 0), then the bearing steps, and the new kinematics are read. The run stops when the
+crank angle reaches the end angle.
+"""
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+# The paper's case (DESIGN.md sections 2-3; the paper's Tables 1-2): Dynamic model, L/D = 0.5,
+# free crank from 250 rad/s, gravity along +X, mechanism integrator tolerance 1e-8.
+PAPER_BEARING = dict(D=0.020, L=0.5 * 0.020, c=20e-6, mu=0.0117, model="dynamic",
+                     quadrature="exact")
+PAPER_CRANK = dict(crank_length=0.0508, rod_length=0.2032, rod_com=0.0508,
+                   crank_inertia=0.006, rod_inertia=0.010, crank_mass=0.80, rod_mass=1.36,
+                   slider_mass=0.91, g=9.81, gravity_direction="along_x", drive="free",
+                   crank_speed_0=250.0, tolerance=1e-8)
+NOMINAL_SPEED = PAPER_CRANK["crank_speed_0"]
+
+KINEMATICS = ("e_x", "e_y", "v_x", "v_y", "omega")
+FORCE = ("F_x", "F_y")
+# Columns of a run: time, then the crank's outputs, then the bearing's.
+CRANK_OUT = KINEMATICS + ("q", "q_dot")
+BEARING_OUT = FORCE + ("eps",)
+COLUMNS = ("time",) + CRANK_OUT + BEARING_OUT
+
+
+@dataclass
+class Run:
+    columns: dict  # name -> NumPy array, one entry per communication point
+    steps: int
+    wall_s: float
+
+
+def _refs(fmu, names):
+    return (fmi2ValueReference * len(names))(*(fmu.vr(n) for n in names))
+
+
+def end_time(revolutions):
+    """The Rust master's bound: twice the nominal time (a free crank slows down under load);
+    the run really ends on the crank angle."""
+    return 2.0 * revolutions * 2.0 * math.pi / NOMINAL_SPEED
+
+
+def gauss_seidel(bearing, crank, step, revolutions, bearing_parameters=None,
+                 crank_parameters=None):
+    """Runs the coupled system until q = 2 pi * revolutions; returns every communication
+    point. `bearing`, `crank` are fmu_tools.Fmu."""
+    end_s = end_time(revolutions)
+    end_q = revolutions * 2.0 * math.pi
+    crank_slave = crank.instance("crank")
+    crank_slave.initialize(stop=end_s, **(crank_parameters or PAPER_CRANK))
+    bearing_slave = bearing.instance("bearing")
+    bearing_slave.initialize(stop=end_s, **(bearing_parameters or PAPER_BEARING))
+    c, b = crank_slave.fmu, bearing_slave.fmu
+
+    crank_out, crank_in = _refs(crank, CRANK_OUT), _refs(crank, FORCE)
+    bearing_in, bearing_out = _refs(bearing, KINEMATICS), _refs(bearing, BEARING_OUT)
+    kin, film = (fmi2Real * len(CRANK_OUT))(), (fmi2Real * len(BEARING_OUT))()
+    q_index = CRANK_OUT.index("q")
+
+    def exchange():
+        c.fmi2GetReal(c.component, crank_out, len(CRANK_OUT), kin)
+        b.fmi2SetReal(b.component, bearing_in, len(KINEMATICS), kin)
+        b.fmi2GetReal(b.component, bearing_out, len(BEARING_OUT), film)
+
+    started = time.perf_counter()
+    t = 0.0
+    exchange()
+    rows = [(t, *kin, *film)]
+    steps = math.ceil(end_s / step)
+    for n in range(steps):
+        if kin[q_index] >= end_q:
+            break
+        h = min(step, end_s - t)
+        c.fmi2SetReal(c.component, crank_in, len(FORCE), film)  # F_x, F_y lead `film`
+        c.fmi2DoStep(c.component, t, h, 1)
+        b.fmi2DoStep(b.component, t, h, 1)
+        t = end_s if n + 1 == steps else t + h
+        exchange()
+        rows.append((t, *kin, *film))
+    wall = time.perf_counter() - started
+    for slave in (c, b):
+        slave.terminate()
+        slave.freeInstance()
+    data = np.array(rows)
+    return Run({name: data[:, i] for i, name in enumerate(COLUMNS)}, len(rows) - 1, wall)
+
+
+def relative_rms(q_ref, e_ref, q, e):
+    """sqrt(sum |e(q_i) - e_ref,i|^2 / sum |e_ref,i|^2) over the reference samples, with the
+    run (q, e = (e_x, e_y)) interpolated linearly in the crank angle at q_ref."""
+    ex = np.interp(q_ref, q, e[0])
+    ey = np.interp(q_ref, q, e[1])
+    diff = (ex - e_ref[0]) ** 2 + (ey - e_ref[1]) ** 2
+    return math.sqrt(np.sum(diff) / np.sum(e_ref[0] ** 2 + e_ref[1] ** 2))
