@@ -2,9 +2,11 @@
 numbers the tests measured, printed at the end of the run."""
 
 import os
+import re
 import pathlib
 import subprocess
 import time
+from dataclasses import dataclass
 
 import pytest
 
@@ -63,10 +65,16 @@ def cosim():
                           "run `cargo build --release --bin cosim`")
 
 
+@dataclass
+class CosimRun:
+    data: object  # NumPy structured array of the CSV's columns
+    steps: int  # communication steps, from the CLI's summary line
+
+
 @pytest.fixture(scope="session")
 def run_cosim(cosim, bearing_fmu, crank_fmu, tmp_path_factory):
-    """Runs `cosim run <args>` into a CSV in a temporary directory and returns its columns
-    (a NumPy structured array); each distinct argument list runs once per session."""
+    """Runs `cosim run <args>` into a CSV in a temporary directory (CosimRun); each distinct
+    argument list runs once per session."""
     import numpy as np
 
     cache = {}
@@ -81,8 +89,12 @@ def run_cosim(cosim, bearing_fmu, crank_fmu, tmp_path_factory):
         done = subprocess.run(command, capture_output=True, text=True)
         wall = time.perf_counter() - started
         assert done.returncode == 0, f"{' '.join(command)} failed:\n{done.stderr}"
-        report(f"rust master: cosim run {' '.join(args)}: {wall:.1f} s wall")
-        cache[args] = np.genfromtxt(out, delimiter=",", names=True)
+        summary = re.search(r"\((\d+) steps", done.stderr)
+        assert summary, f"no step count in the output of {' '.join(command)}:\n{done.stderr}"
+        report(f"rust master: cosim run {' '.join(args)}: {summary.group(1)} steps, "
+               f"{wall:.1f} s wall")
+        cache[args] = CosimRun(np.genfromtxt(out, delimiter=",", names=True),
+                               int(summary.group(1)))
         return cache[args]
 
     return run

@@ -50,47 +50,69 @@ def end_time(revolutions):
     return 2.0 * revolutions * 2.0 * math.pi / NOMINAL_SPEED
 
 
+class CoupledPair:
+    """One SliderCrank and one JournalBearing instance (fmu_tools.Fmu), initialised with
+    their parameters and wired by name; `kin` and `film` hold the exchanged values."""
+
+    def __init__(self, bearing, crank, stop_s, bearing_parameters=None,
+                 crank_parameters=None, name=""):
+        crank_slave = crank.instance("crank" + name)
+        crank_slave.initialize(stop=stop_s, **(crank_parameters or PAPER_CRANK))
+        bearing_slave = bearing.instance("bearing" + name)
+        bearing_slave.initialize(stop=stop_s, **(bearing_parameters or PAPER_BEARING))
+        self.crank, self.bearing = crank_slave.fmu, bearing_slave.fmu
+        self._crank_out, self._crank_in = _refs(crank, CRANK_OUT), _refs(crank, FORCE)
+        self._bearing_in = _refs(bearing, KINEMATICS)
+        self._bearing_out = _refs(bearing, BEARING_OUT)
+        self.kin = (fmi2Real * len(CRANK_OUT))()
+        self.film = (fmi2Real * len(BEARING_OUT))()
+        self.exchange()
+
+    def exchange(self):
+        """Crank outputs -> bearing inputs; bearing outputs read (direct feed-through)."""
+        c, b = self.crank, self.bearing
+        c.fmi2GetReal(c.component, self._crank_out, len(CRANK_OUT), self.kin)
+        b.fmi2SetReal(b.component, self._bearing_in, len(KINEMATICS), self.kin)
+        b.fmi2GetReal(b.component, self._bearing_out, len(BEARING_OUT), self.film)
+
+    def step(self, t, h):
+        """One Gauss-Seidel step t -> t + h with the force held, then the exchange."""
+        c, b = self.crank, self.bearing
+        c.fmi2SetReal(c.component, self._crank_in, len(FORCE), self.film)  # F leads `film`
+        c.fmi2DoStep(c.component, t, h, 1)
+        b.fmi2DoStep(b.component, t, h, 1)
+        self.exchange()
+
+    def row(self, t):
+        return (t, *self.kin, *self.film)
+
+    def close(self):
+        for slave in (self.crank, self.bearing):
+            slave.terminate()
+            slave.freeInstance()
+
+
 def gauss_seidel(bearing, crank, step, revolutions, bearing_parameters=None,
                  crank_parameters=None):
     """Runs the coupled system until q = 2 pi * revolutions; returns every communication
     point. `bearing`, `crank` are fmu_tools.Fmu."""
     end_s = end_time(revolutions)
     end_q = revolutions * 2.0 * math.pi
-    crank_slave = crank.instance("crank")
-    crank_slave.initialize(stop=end_s, **(crank_parameters or PAPER_CRANK))
-    bearing_slave = bearing.instance("bearing")
-    bearing_slave.initialize(stop=end_s, **(bearing_parameters or PAPER_BEARING))
-    c, b = crank_slave.fmu, bearing_slave.fmu
-
-    crank_out, crank_in = _refs(crank, CRANK_OUT), _refs(crank, FORCE)
-    bearing_in, bearing_out = _refs(bearing, KINEMATICS), _refs(bearing, BEARING_OUT)
-    kin, film = (fmi2Real * len(CRANK_OUT))(), (fmi2Real * len(BEARING_OUT))()
+    pair = CoupledPair(bearing, crank, end_s, bearing_parameters, crank_parameters)
     q_index = CRANK_OUT.index("q")
-
-    def exchange():
-        c.fmi2GetReal(c.component, crank_out, len(CRANK_OUT), kin)
-        b.fmi2SetReal(b.component, bearing_in, len(KINEMATICS), kin)
-        b.fmi2GetReal(b.component, bearing_out, len(BEARING_OUT), film)
-
     started = time.perf_counter()
     t = 0.0
-    exchange()
-    rows = [(t, *kin, *film)]
+    rows = [pair.row(t)]
     steps = math.ceil(end_s / step)
     for n in range(steps):
-        if kin[q_index] >= end_q:
+        if pair.kin[q_index] >= end_q:
             break
         h = min(step, end_s - t)
-        c.fmi2SetReal(c.component, crank_in, len(FORCE), film)  # F_x, F_y lead `film`
-        c.fmi2DoStep(c.component, t, h, 1)
-        b.fmi2DoStep(b.component, t, h, 1)
+        pair.step(t, h)
         t = end_s if n + 1 == steps else t + h
-        exchange()
-        rows.append((t, *kin, *film))
+        rows.append(pair.row(t))
     wall = time.perf_counter() - started
-    for slave in (c, b):
-        slave.terminate()
-        slave.freeInstance()
+    pair.close()
     data = np.array(rows)
     return Run({name: data[:, i] for i, name in enumerate(COLUMNS)}, len(rows) - 1, wall)
 

@@ -188,3 +188,37 @@ def closed_form_force(model, bearing, e, v, omega):
         raise ValueError(f"no closed form for {model!r}")
     cos, sin = np.cos(phi), np.sin(phi)
     return np.array([f_r * cos - f_t * sin, f_r * sin + f_t * cos])
+
+
+def _full_circle_inverse_h(bearing, e):
+    """int_0^2pi dtheta / h."""
+    theta, w = _gauss(0.0, TAU)
+    h = bearing.c - e[0] * np.cos(theta) - e[1] * np.sin(theta)
+    return float(np.sum(w / h))
+
+
+def friction_torque(model, bearing, e, v, omega):
+    """Torque of the film on the journal about its axis [N m], from the wall shear stress
+    tau = -mu R omega / h - (h / 2R) dp/dtheta integrated over the journal surface: the
+    Couette part over the whole film, the pressure part (by parts: (R/2) int int p dh/dtheta)
+    over the model's zone."""
+    R, L, mu = bearing.R, bearing.L, bearing.mu
+    couette = -mu * R**3 * omega * L * _full_circle_inverse_h(bearing, e)
+    start, end = zone(model, bearing, e, v, omega)
+    theta, w = _gauss(start, end)
+    g, h, cos, sin = _integrand_parts(bearing, e, v, omega, theta)
+    dh = e[0] * sin - e[1] * cos
+    pressure_dz = -g * L**3 / (12.0 * h**3)  # int p dz
+    return couette + 0.5 * R * float(np.sum(w * pressure_dz * dh))
+
+
+def power_loss(model, bearing, e, v, omega):
+    """Viscous dissipation [W]: Couette shear mu R^3 omega^2 L int dtheta/h plus the axial
+    Poiseuille flow int int h^3 (dp/dz)^2 / (12 mu) R dtheta dz over the zone, where
+    dp/dz = G z / h^3 and int z^2 dz = L^3 / 12."""
+    R, L, mu = bearing.R, bearing.L, bearing.mu
+    couette = mu * R**3 * omega**2 * L * _full_circle_inverse_h(bearing, e)
+    start, end = zone(model, bearing, e, v, omega)
+    theta, w = _gauss(start, end)
+    g, h, _, _ = _integrand_parts(bearing, e, v, omega, theta)
+    return couette + R * L**3 / (144.0 * mu) * float(np.sum(w * g**2 / h**3))

@@ -43,7 +43,7 @@ def fifth_revolution(columns):
 
 
 def compare(python_run, rust):
-    q_ref, e_ref, _ = fifth_revolution({n: rust[n] for n in ("q", "e_x", "e_y", "eps")})
+    q_ref, e_ref, _ = fifth_revolution(rust.data)
     run = python_run.columns
     return master.relative_rms(q_ref, e_ref, run["q"], (run["e_x"], run["e_y"]))
 
@@ -72,7 +72,7 @@ def test_python_master_matches_the_rust_linearised_master(python_run, run_cosim,
     assert rms < 0.01
     # The journal's closest approach agrees too.
     _, _, eps_py = fifth_revolution(python_run.columns)
-    _, _, eps_rust = fifth_revolution({n: rust[n] for n in ("q", "e_x", "e_y", "eps")})
+    _, _, eps_rust = fifth_revolution(rust.data)
     assert eps_py.max() == pytest.approx(eps_rust.max(), rel=0.01)
 
 
@@ -85,3 +85,5 @@ def test_python_master_reproduces_the_rust_zoh_master(python_run, run_cosim, har
     harness_report(f"python zoh vs rust zoh, both H = {STEP_S:g} s: "
                    f"rel RMS in e over revolution 5 = {rms:.3e}")
     assert rms < 1e-5
+    # Same stop rule (the crank angle reaches 10 pi), same number of communication steps.
+    assert python_run.steps == rust.steps

@@ -117,7 +117,23 @@ impl RawParameters {
             gravity_direction,
             drive,
         };
-        parameters.validate().map_err(|e| e.to_string())?;
+        parameters.validate().map_err(|e| {
+            // The mechanism names its parameters by their symbols (DESIGN.md section 3); an
+            // FMU user knows them by the variable names.
+            let name = match e.name {
+                "r" => "crank_length",
+                "l" => "rod_length",
+                "a" => "rod_com",
+                "J_c" => "crank_inertia",
+                "J_r" => "rod_inertia",
+                "m_c" => "crank_mass",
+                "m_r" => "rod_mass",
+                "m_s" => "slider_mass",
+                "crank speed" => "crank_speed_0",
+                other => other,
+            };
+            format!("parameter {name} = {} is invalid: {}", e.value, e.reason)
+        })?;
         Ok(parameters)
     }
 
