@@ -1,7 +1,7 @@
 //! Building and packaging the FMUs.
 
 use crate::system::{ensure_debian_packages, output, run};
-use crate::{root, Result};
+use crate::{root, Counts, Result};
 use std::fs;
 use std::io::Write;
 use std::io::{BufRead, BufReader};
@@ -10,11 +10,11 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 use zip::write::SimpleFileOptions;
 
-fn cargo() -> Command {
+pub fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-fn target_dir() -> PathBuf {
+pub fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root().join("target"))
@@ -133,21 +133,25 @@ fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
 }
 
 /// `cargo xtask test`: the FMU tests must find fresh FMUs, and fail (not skip) without them.
-pub fn cargo_test(extra: &[String]) -> Result {
+/// Returns the summed counts with the outcome.
+pub fn cargo_test(extra: &[String]) -> (Counts, Result) {
     // Cargo's last "test result" line is often a binary without tests (doc tests); CI and
     // people want the total, so the output is passed through and summed.
-    let mut child = cargo()
+    let mut counts = Counts::default();
+    let child = cargo()
         .current_dir(root())
         .args(["test", "--workspace", "--release"])
         .args(extra)
         .env("LUBEJOINT_REQUIRE_FMU", "1")
         .stdout(Stdio::piped())
-        .spawn()
-        .map_err(|e| format!("cannot run cargo test: {e}"))?;
-    let (mut passed, mut failed, mut ignored) = (0u64, 0u64, 0u64);
+        .spawn();
+    let mut child = match child {
+        Ok(child) => child,
+        Err(e) => return (counts, Err(format!("cannot run cargo test: {e}"))),
+    };
     let stdout = child.stdout.take().expect("piped");
     for line in BufReader::new(stdout).lines() {
-        let line = line.map_err(|e| format!("reading cargo test output: {e}"))?;
+        let Ok(line) = line else { break };
         println!("{line}");
         if let Some(rest) = line.strip_prefix("test result: ") {
             let count = |word: &str| -> u64 {
@@ -156,18 +160,18 @@ pub fn cargo_test(extra: &[String]) -> Result {
                     .and_then(|n| n.split_whitespace().last()?.parse().ok())
                     .unwrap_or(0)
             };
-            passed += count("passed");
-            failed += count("failed");
-            ignored += count("ignored");
+            counts.passed += count("passed");
+            counts.failed += count("failed");
+            counts.skipped += count("ignored");
         }
     }
-    let status = child.wait().map_err(|e| format!("cargo test: {e}"))?;
-    println!("rust: {passed} passed, {failed} failed, {ignored} skipped");
-    if status.success() && failed == 0 {
-        Ok(())
-    } else {
-        Err(format!("cargo test failed ({status})"))
-    }
+    println!("rust: {counts}");
+    let result = match child.wait() {
+        Ok(status) if status.success() && counts.failed == 0 => Ok(()),
+        Ok(status) => Err(format!("cargo test failed ({status})")),
+        Err(e) => Err(format!("cargo test: {e}")),
+    };
+    (counts, result)
 }
 
 /// `cargo xtask reproduce`: the paper's study through the freshly built FMUs.

@@ -3,7 +3,10 @@
 //! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
-//! * `test`     `fmu`, `validate`, then `cargo test --release` with the FMU tests required to run
+//! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
+//!   then the fmpy harness (`tests/fmpy`, pytest in the venv); prints the counts of each and
+//!   their total
+//! * `fmpy`     `fmu`, then the fmpy harness alone
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
 //!
 //! One library binary serves every FMU (it dispatches on the GUID), so packaging copies the
@@ -12,6 +15,7 @@
 //! change here.
 
 mod fmu;
+mod harness;
 mod system;
 mod validate;
 
@@ -28,18 +32,57 @@ pub fn root() -> PathBuf {
 
 pub type Result<T = ()> = std::result::Result<T, String>;
 
+/// Test counts of a runner, printed as `N passed, N failed, N skipped`.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+pub struct Counts {
+    pub passed: u64,
+    pub failed: u64,
+    pub skipped: u64,
+}
+
+impl std::ops::Add for Counts {
+    type Output = Counts;
+    fn add(self, other: Counts) -> Counts {
+        Counts {
+            passed: self.passed + other.passed,
+            failed: self.failed + other.failed,
+            skipped: self.skipped + other.skipped,
+        }
+    }
+}
+
+impl std::fmt::Display for Counts {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(
+            f,
+            "{} passed, {} failed, {} skipped",
+            self.passed, self.failed, self.skipped
+        )
+    }
+}
+
+/// `cargo xtask test`: the Rust tests, then the fmpy harness even when they failed, so one
+/// run reports both.
+fn test(extra: &[String]) -> Result {
+    fmu::build_fmus()?;
+    validate::validate()?;
+    let (rust, rust_result) = fmu::cargo_test(extra);
+    let (fmpy, fmpy_result) = harness::pytest();
+    println!("total: {}", rust + fmpy);
+    rust_result.and(fmpy_result)
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("fmu") => fmu::build_fmus().map(|_| ()),
         Some("xml") => fmu::write_xml(),
         Some("validate") => validate::validate(),
-        Some("test") => fmu::build_fmus()
-            .and_then(|_| validate::validate())
-            .and_then(|_| fmu::cargo_test(&args[1..])),
+        Some("test") => test(&args[1..]),
+        Some("fmpy") => fmu::build_fmus().and_then(|_| harness::pytest().1),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | reproduce [cosim reproduce args]"
+            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | fmpy | reproduce [cosim reproduce args]"
                 .into(),
         ),
     };

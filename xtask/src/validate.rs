@@ -55,7 +55,14 @@ pub fn venv() -> Result<PathBuf> {
         venv.display()
     );
     run(Command::new(&python)
-        .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "-r",
+        ])
         .arg(&requirements_path))?;
     std::fs::write(&stamp, &wanted)
         .map_err(|e| format!("cannot write {}: {e}", stamp.display()))?;
