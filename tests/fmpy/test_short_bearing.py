@@ -72,18 +72,23 @@ def table():
     return kinematics_table()
 
 
-@pytest.fixture(scope="module", params=MODELS)
-def simulated(request, bearing, table):
-    """(model, result rows, the table row each result row was computed from)."""
-    model = request.param
+def simulate(bearing, model, table, outputs):
+    """simulate_fmu of JournalBearing with `model` over the table's rows; returns the result
+    and, for each result row, the table row it was computed from."""
     signals = input_signals(table)
     result = fmpy.simulate_fmu(
         str(bearing.path), start_values={"model": bearing.enum_value("model", model)},
-        input=signals, output=list(INPUTS + OUTPUTS), stop_time=signals["time"][-1],
+        input=signals, output=list(outputs), stop_time=signals["time"][-1],
         output_interval=DT)
     # Row k > 0 holds the outputs after the step from t_{k-1}, i.e. at the inputs of row k-1.
     source = np.concatenate([[0], np.arange(len(result) - 1)])
-    return model, result, table[source]
+    return result, table[source]
+
+
+@pytest.fixture(scope="module", params=MODELS)
+def simulated(request, bearing, table):
+    """(model, result rows, the table row each result row was computed from)."""
+    return (request.param, *simulate(bearing, request.param, table, INPUTS + OUTPUTS))
 
 
 def reference(table, function, model):
@@ -164,12 +169,7 @@ def wrapped_difference(a, b):
 def test_film_zone_angles(bearing, table, model):
     """theta_1, theta_2 bound the half film: for Guembel opposite the minimum film, for the
     Dynamic model where the pressure is positive (both counter-clockwise from +X)."""
-    signals = input_signals(table)
-    result = fmpy.simulate_fmu(
-        str(bearing.path), start_values={"model": bearing.enum_value("model", model)},
-        input=signals, output=["theta_1", "theta_2", "eps", "F_x", "F_y"],
-        stop_time=signals["time"][-1], output_interval=DT)
-    source = table[np.concatenate([[0], np.arange(len(result) - 1)])]
+    result, source = simulate(bearing, model, table, ("theta_1", "theta_2"))
     zones = np.array([sb.zone(model, BEARING, r[0:2], r[2:4], r[4]) for r in source])
     # The Dynamic zone is undefined where G = 0 everywhere (no rotation, no squeeze).
     defined = np.array([np.hypot(*sb.squeeze_coefficients(BEARING, r[0:2], r[2:4], r[4])) > 0
