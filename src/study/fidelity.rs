@@ -188,9 +188,15 @@ the force increment (ΔF_n · ΔF_n−1 < 0).\n",
         let linearized = rows
             .iter()
             .find(|r| r.model == model && r.ld == ld && r.coupling == "linearized");
+        let smallest = scan
+            .iter()
+            .filter_map(|r| r.step_s)
+            .fold(f64::INFINITY, f64::min);
         let step_text = |r: Option<&&FidelityRow>| {
-            r.and_then(|r| r.step_s)
-                .map_or("none in the scan".into(), |h| format!("{h:.0e} s"))
+            r.and_then(|r| r.step_s).map_or(
+                format!("below {smallest:.0e} s (the smallest step scanned)"),
+                |h| format!("{h:.0e} s"),
+            )
         };
         writeln!(
             out,
