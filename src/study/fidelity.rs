@@ -221,3 +221,41 @@ steps that would need too many communication steps for the model's cost (noted a
     .unwrap();
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn zoh(step_s: f64, error: f64, steps: usize, force_reversals: usize) -> FidelityRow {
+        FidelityRow {
+            model: ModelChoice::Dynamic,
+            ld: 0.5,
+            coupling: "zoh",
+            step_s: Some(step_s),
+            orbit_error: Ok(error),
+            steps,
+            force_reversals,
+            wall_s: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_run_that_oscillates_is_not_stable_however_small_its_error() {
+        // 20 % of the steps reverse the force: unstable even at 0.2 % orbit error (the case
+        // measured at 1e-7 s in the study); 0 reversals and 0.001 %: stable and accurate.
+        let oscillating = zoh(1e-7, 0.002, 1000, 200);
+        assert!(!oscillating.stable() && !oscillating.accurate());
+        let smooth = zoh(5e-8, 1e-5, 2000, 0);
+        assert!(smooth.stable() && smooth.accurate());
+        let collapsed = FidelityRow {
+            orbit_error: Err("collapse".into()),
+            ..zoh(2e-5, 0.0, 0, 0)
+        };
+        assert!(!collapsed.stable());
+        let summary = markdown(&[collapsed, oscillating, smooth]);
+        assert!(
+            summary.contains("largest stable `zoh` step 5e-8 s"),
+            "{summary}"
+        );
+    }
+}
