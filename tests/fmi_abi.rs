@@ -4,96 +4,21 @@
 
 mod common;
 
+use common::raw::{callbacks, RawFmu, Record, Records};
 use common::*;
 use fmi::fmi2::binding::*;
 use fmi::traits::FmiImport;
-use std::ffi::{c_char, CStr, CString};
-use std::sync::Mutex;
+use std::ffi::CStr;
 
-#[derive(Debug, Clone)]
-struct Record {
-    status: fmi2Status,
-    category: Option<String>,
-    format: String,
-    message: String,
-}
-
-type Records = Mutex<Vec<Record>>;
-
-/// Receives the logger call. The FMU calls the logger as `logger(env, name, status, category,
-/// "%s", message)`; on the x86-64 SysV and AArch64 Linux ABIs a variadic call with pointer
-/// arguments passes them exactly as to this non-variadic function (stable Rust cannot define
-/// a variadic one).
-unsafe extern "C" fn capture(
-    env: fmi2ComponentEnvironment,
-    _instance: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    format: fmi2String,
-    argument: *const c_char,
-) {
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    let format = text(format);
-    let message = if format == "%s" {
-        text(argument)
-    } else {
-        format.clone()
-    };
-    let record = Record {
-        status,
-        category: (!category.is_null()).then(|| text(category)),
-        format,
-        message,
-    };
-    unsafe { &*(env as *const Records) }
-        .lock()
-        .unwrap()
-        .push(record);
-}
-
-fn callbacks(records: &Records) -> fmi2CallbackFunctions {
-    type Plain = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: see `capture`; both are plain C function pointers of the same size.
-    let logger = unsafe { std::mem::transmute::<Plain, Variadic>(capture) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: records as *const Records as *mut _,
-    }
-}
-
-struct Raw {
-    import: fmi::fmi2::import::Fmi2Import,
-    lib: Fmi2Binding,
-    guid: CString,
-}
+/// The JournalBearing FMU, loaded for raw calls.
+type Raw = RawFmu;
 
 fn raw() -> Option<Raw> {
-    let import = import()?;
-    let lib = import.binding(FMU).expect("loads the binary");
-    let guid = CString::new(import.model_description().guid.clone()).unwrap();
-    Some(Raw { import, lib, guid })
+    Some(RawFmu::load(&fmu_path(FMU)?))
 }
 
-impl Raw {
-    fn instantiate(
+impl RawFmu {
+    fn instantiate_as(
         &self,
         records: &Records,
         guid: &CStr,
@@ -115,7 +40,7 @@ impl Raw {
     }
 
     fn cs(&self, records: &Records) -> fmi2Component {
-        let c = self.instantiate(records, &self.guid, fmi2Type_fmi2CoSimulation, None);
+        let c = self.instantiate_as(records, &self.guid, fmi2Type_fmi2CoSimulation, None);
         assert!(!c.is_null());
         c
     }
@@ -230,7 +155,7 @@ fn instantiate_checks_guid_type_and_arguments() {
     let records = Records::default();
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
     assert!(raw
-        .instantiate(&records, wrong, fmi2Type_fmi2CoSimulation, None)
+        .instantiate_as(&records, wrong, fmi2Type_fmi2CoSimulation, None)
         .is_null());
     assert!(records
         .lock()
@@ -238,7 +163,7 @@ fn instantiate_checks_guid_type_and_arguments() {
         .iter()
         .any(|r| r.message.contains("GUID")));
     assert!(raw
-        .instantiate(&records, &raw.guid, fmi2Type_fmi2ModelExchange, None)
+        .instantiate_as(&records, &raw.guid, fmi2Type_fmi2ModelExchange, None)
         .is_null());
     let functions = callbacks(&records);
     unsafe {
@@ -294,7 +219,7 @@ fn resource_locations_in_every_local_spelling_are_accepted() {
         c"http://host/x",
     ];
     for location in spellings.iter().map(|s| Some(*s)).chain([None]) {
-        let c = raw.instantiate(&records, &raw.guid, fmi2Type_fmi2CoSimulation, location);
+        let c = raw.instantiate_as(&records, &raw.guid, fmi2Type_fmi2CoSimulation, location);
         assert!(!c.is_null(), "{location:?}");
         unsafe { raw.lib.fmi2FreeInstance(c) };
     }

@@ -6,12 +6,16 @@ use fmi::fmi2::instance::{Common, InstanceCS};
 use fmi::traits::FmiImport;
 use std::path::PathBuf;
 
-pub const FMU: &str = "JournalBearing";
+pub mod raw;
 
-/// The packaged FMU, or None (with a message) when it has not been built. Under
+pub const FMU: &str = "JournalBearing";
+pub const CRANK_FMU: &str = "SliderCrank";
+
+/// `fmu-build/<identifier>.fmu`, or None (with a message) when it has not been built. Under
 /// `cargo xtask test` (LUBEJOINT_REQUIRE_FMU=1) a missing FMU is a failure, not a skip.
-pub fn import() -> Option<Fmi2Import> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("fmu-build/{FMU}.fmu"));
+pub fn fmu_path(identifier: &str) -> Option<PathBuf> {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("fmu-build/{identifier}.fmu"));
     if !path.exists() {
         let message = format!(
             "{} is missing: run `cargo xtask fmu` first (or `cargo xtask test`)",
@@ -23,7 +27,19 @@ pub fn import() -> Option<Fmi2Import> {
         eprintln!("SKIPPED: {message}");
         return None;
     }
-    Some(fmi::import::from_path(&path).expect("the FMU imports"))
+    Some(path)
+}
+
+/// The packaged JournalBearing FMU through the importer, or None (see [`fmu_path`]).
+pub fn import() -> Option<Fmi2Import> {
+    Some(fmi::import::from_path(fmu_path(FMU)?).expect("the FMU imports"))
+}
+
+/// Both packaged FMUs with their binaries loaded for raw calls, or None (see [`fmu_path`]).
+pub fn raw_fmus() -> Option<[raw::RawFmu; 2]> {
+    let bearing = raw::RawFmu::load(&fmu_path(FMU)?);
+    let crank = raw::RawFmu::load(&fmu_path(CRANK_FMU)?);
+    Some([bearing, crank])
 }
 
 /// Value reference of `name`, read from the FMU's own modelDescription.xml.
