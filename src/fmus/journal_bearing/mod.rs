@@ -105,11 +105,23 @@ impl Default for JournalBearing {
     }
 }
 
-fn count(name: &str, value: i32) -> Result<usize, String> {
+/// Largest `quadrature_points`: the rectangle rule costs one pass over them per evaluation
+/// (the paper uses 100), so a huge count would stall every step.
+const MAX_QUADRATURE_POINTS: usize = 100_000;
+
+/// An integer parameter as a count in `min..=max`.
+fn count(name: &str, value: i32, min: usize, max: usize) -> Result<usize, String> {
     usize::try_from(value)
         .ok()
-        .filter(|&n| n > 0)
-        .ok_or_else(|| format!("parameter {name} = {value} is invalid: must be > 0"))
+        .filter(|n| (min..=max).contains(n))
+        .ok_or_else(|| {
+            let range = if max == usize::MAX {
+                format!(">= {min}")
+            } else {
+                format!("in {min}..={max}")
+            };
+            format!("parameter {name} = {value} is invalid: must be {range}")
+        })
 }
 
 fn enum_item(name: &str, vr: ValueRef, value: i32) -> Result<(), String> {
@@ -153,9 +165,15 @@ impl Parameters {
         enum_item("model", MODEL, self.model)?;
         enum_item("quadrature", QUADRATURE, self.quadrature)?;
         enum_item("cavitation", CAVITATION, self.cavitation)?;
-        let points = count("quadrature_points", self.quadrature_points)?;
-        let n_theta = count("n_theta", self.n_theta)?;
-        let n_z = count("n_z", self.n_z)?;
+        let points = count(
+            "quadrature_points",
+            self.quadrature_points,
+            1,
+            MAX_QUADRATURE_POINTS,
+        )?;
+        // The mesh size limit is the Finite model's (FiniteOptions::validate below).
+        let n_theta = count("n_theta", self.n_theta, 4, usize::MAX)?;
+        let n_z = count("n_z", self.n_z, 4, usize::MAX)?;
         let quadrature = match self.quadrature {
             QUADRATURE_RECTANGLE => Quadrature::Rectangle { points },
             _ => Quadrature::Exact,
@@ -164,15 +182,17 @@ impl Parameters {
             CAVITATION_CLIP => Cavitation::Clip,
             _ => Cavitation::Reynolds,
         };
+        let finite = FiniteOptions {
+            n_theta,
+            n_z,
+            cavitation,
+            ..FiniteOptions::default()
+        };
+        finite.validate().map_err(|e| e.to_string())?;
         Ok(match self.model {
             MODEL_SOMMERFELD => FilmSpec::Sommerfeld,
             MODEL_GUMBEL => FilmSpec::Gumbel,
-            MODEL_FINITE => FilmSpec::Finite(FiniteOptions {
-                n_theta,
-                n_z,
-                cavitation,
-                ..FiniteOptions::default()
-            }),
+            MODEL_FINITE => FilmSpec::Finite(finite),
             _ => FilmSpec::Dynamic { quadrature },
         })
     }

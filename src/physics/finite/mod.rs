@@ -116,23 +116,22 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> FilmError {
     }
 }
 
-impl Finite {
-    /// Builds the model, rejecting bad geometry, fewer than 4 cells in either direction, a
+impl FiniteOptions {
+    /// Rejects fewer than 4 cells in either direction, a mesh too large to store, a
     /// non-finite or non-positive tolerance, or a grading outside [0, 1).
-    pub fn new(geometry: BearingGeometry, options: FiniteOptions) -> Result<Self, FilmError> {
-        geometry.validate()?;
-        if options.n_theta < 4 {
+    pub fn validate(&self) -> Result<(), FilmError> {
+        if self.n_theta < 4 {
             return Err(invalid(
                 "n_theta",
-                options.n_theta as f64,
+                self.n_theta as f64,
                 "must be at least 4",
             ));
         }
-        if options.n_z < 4 {
-            return Err(invalid("n_z", options.n_z as f64, "must be at least 4"));
+        if self.n_z < 4 {
+            return Err(invalid("n_z", self.n_z as f64, "must be at least 4"));
         }
-        let m = options.n_z.div_ceil(2);
-        let too_big = options
+        let m = self.n_z.div_ceil(2);
+        let too_big = self
             .n_theta
             .checked_mul(m)
             .and_then(|cells| cells.checked_mul(2 * m + 1))
@@ -140,28 +139,37 @@ impl Finite {
         if too_big {
             return Err(invalid(
                 "n_z",
-                options.n_z as f64,
+                self.n_z as f64,
                 "mesh too large (n_theta · n_z² must stay below about 2e8)",
             ));
         }
-        if !options.tolerance.is_finite() || options.tolerance <= 0.0 {
+        if !self.tolerance.is_finite() || self.tolerance <= 0.0 {
             return Err(invalid(
                 "tolerance",
-                options.tolerance,
+                self.tolerance,
                 "must be finite and > 0",
             ));
         }
-        if !(0.0..1.0).contains(&options.theta_grading) {
+        if !(0.0..1.0).contains(&self.theta_grading) {
             return Err(invalid(
                 "theta_grading",
-                options.theta_grading,
+                self.theta_grading,
                 "must be in [0, 1)",
             ));
         }
+        Ok(())
+    }
+}
+
+impl Finite {
+    /// Builds the model, rejecting bad geometry or options ([`FiniteOptions::validate`]).
+    pub fn new(geometry: BearingGeometry, options: FiniteOptions) -> Result<Self, FilmError> {
+        geometry.validate()?;
+        options.validate()?;
         let mut theta = ThetaMesh::default();
         theta.rebuild(options.n_theta, 0.0, 0.0, geometry.clearance_m);
         let axial = AxialMesh::new(options.n_z, geometry.length_m);
-        let cells = options.n_theta * m;
+        let cells = options.n_theta * options.n_z.div_ceil(2);
         Ok(Self {
             geometry,
             options,
