@@ -326,6 +326,13 @@ impl Instance {
             );
             return self.fail(F, &message);
         }
+        if !(time_s + step_s).is_finite() {
+            let message = format!(
+                "currentCommunicationPoint + communicationStepSize = {time_s} + {step_s} \
+                 overflows"
+            );
+            return self.fail(F, &message);
+        }
         let tolerance = self.clock.tolerance_s(step_s);
         if (time_s - self.clock.time_s).abs() > tolerance {
             let message = format!(
