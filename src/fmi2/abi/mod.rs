@@ -174,6 +174,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         // SAFETY: contract above.
         let location = unsafe { c_str(fmuResourceLocation) };
+        if location.is_none() && !fmuResourceLocation.is_null() {
+            logger.log(
+                Level::Warning,
+                "fmi2Instantiate: fmuResourceLocation is not UTF-8; ignored",
+            );
+        }
         let resource_dir = match location.map(parse_resource_location) {
             None => None,
             Some(Ok(dir)) => Some(dir),
