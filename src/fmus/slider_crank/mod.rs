@@ -45,6 +45,11 @@ const REAL_PARAMETERS: [ValueRef; 11] = [
     TOLERANCE,
 ];
 
+/// Most internal steps in one fmi2DoStep. A communication step of the paper's runs needs a few
+/// hundred; the limit keeps a huge or runaway step from holding the importer for minutes (at
+/// most ~5 s), and with the largest internal step it bounds the communication step.
+const MAX_INTERNAL_STEPS: u64 = 100_000;
+
 fn real_slot(vr: ValueRef) -> Option<usize> {
     REAL_PARAMETERS.iter().position(|&p| p == vr)
 }
@@ -130,6 +135,7 @@ impl RawParameters {
         }
         Ok(Tolerances {
             rtol,
+            max_steps: MAX_INTERNAL_STEPS,
             ..Tolerances::default()
         })
     }
@@ -247,6 +253,15 @@ impl CoSimModel for SliderCrank {
     }
 
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError> {
+        let longest_s = MAX_INTERNAL_STEPS as f64 * Tolerances::default().h_max_s;
+        if step_s > longest_s {
+            return Err(StepError::Discard(format!(
+                "communication step {step_s} s is longer than this FMU takes in one \
+                 fmi2DoStep ({longest_s} s: {MAX_INTERNAL_STEPS} internal steps of at most \
+                 {} s); use smaller steps",
+                Tolerances::default().h_max_s
+            )));
+        }
         let mut force = self.force_law().map_err(StepError::Discard)?;
         let integrator = self
             .integrator
