@@ -4,6 +4,8 @@
 
 pub mod variables;
 
+use std::borrow::Cow;
+
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -126,6 +128,11 @@ impl RawParameters {
         Ok(parameters)
     }
 
+    /// The mechanism at its initial state (top dead centre, journal centred).
+    fn integrator(&self) -> Result<MechanismIntegrator, String> {
+        MechanismIntegrator::new(self.mechanism()?, self.tolerances()?).map_err(|e| e.to_string())
+    }
+
     fn tolerances(&self) -> Result<Tolerances, String> {
         let rtol = self.real(TOLERANCE);
         if !(rtol.is_finite() && rtol > 0.0 && rtol < 1.0) {
@@ -169,10 +176,13 @@ impl SliderCrank {
         })
     }
 
-    fn integrator(&self) -> Result<&MechanismIntegrator, String> {
-        self.integrator
-            .as_ref()
-            .ok_or_else(|| "the mechanism is not initialised yet".to_string())
+    /// The mechanism now; before exit of initialization, at its initial state for the
+    /// parameters as they are (outputs may be read in Initialization Mode).
+    fn integrator(&self) -> Result<Cow<'_, MechanismIntegrator>, String> {
+        match &self.integrator {
+            Some(integrator) => Ok(Cow::Borrowed(integrator)),
+            None => self.parameters.integrator().map(Cow::Owned),
+        }
     }
 
     fn state_output(&self, vr: ValueRef) -> Result<f64, String> {
@@ -244,11 +254,7 @@ impl CoSimModel for SliderCrank {
     /// Validates every parameter and puts the mechanism at its initial state (top dead
     /// centre, journal centred).
     fn exit_initialization(&mut self) -> Result<(), String> {
-        let parameters = self.parameters.mechanism()?;
-        let tolerances = self.parameters.tolerances()?;
-        let integrator =
-            MechanismIntegrator::new(parameters, tolerances).map_err(|e| e.to_string())?;
-        self.integrator = Some(integrator);
+        self.integrator = Some(self.parameters.integrator()?);
         Ok(())
     }
 
