@@ -124,7 +124,25 @@ impl RawParameters {
             gravity_direction,
             drive,
         };
-        parameters.validate().map_err(|e| e.to_string())?;
+        parameters.validate().map_err(|e| {
+            // Name the FMU variable, not the symbol of DESIGN.md the mechanism uses.
+            let name = match e.name {
+                "r" => "crank_length",
+                "l" => "rod_length",
+                "a" => "rod_com",
+                "J_c" => "crank_inertia",
+                "J_r" => "rod_inertia",
+                "m_c" => "crank_mass",
+                "m_r" => "rod_mass",
+                "m_s" => "slider_mass",
+                "crank speed" => "crank_speed_0",
+                other => other,
+            };
+            format!(
+                "parameter {name} = {} is invalid: {} ({} in DESIGN.md)",
+                e.value, e.reason, e.name
+            )
+        })?;
         Ok(parameters)
     }
 
