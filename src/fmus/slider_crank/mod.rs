@@ -237,7 +237,18 @@ impl CoSimModel for SliderCrank {
         if (FIRST_INPUT..E_X).contains(&vr) {
             return Ok(self.input(vr));
         }
-        self.state_output(vr)
+        let value = self.state_output(vr)?;
+        if !value.is_finite() {
+            // e.g. the energy of a mechanism with a rod of 1e308 m: never hand out Inf or NaN.
+            let name = VARIABLES
+                .iter()
+                .find(|v| v.vr == vr)
+                .map_or("?", |v| v.name);
+            return Err(format!(
+                "output {name} = {value} is not finite (parameters or state out of range)"
+            ));
+        }
+        Ok(value)
     }
 
     fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String> {
