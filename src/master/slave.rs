@@ -38,6 +38,10 @@ pub struct Slave {
 
 impl Slave {
     /// Unpacks `path`, reads its modelDescription.xml and instantiates it for co-simulation.
+    /// Each way this can fail has its own message: no such file, not a zip archive (corrupt
+    /// or truncated), no or invalid modelDescription.xml, no co-simulation interface, no
+    /// binary for this platform, a binary that does not load, an instance the binary refuses
+    /// (typically a GUID that does not match it).
     pub fn load(path: &Path, instance_name: &str) -> Result<Self, MasterError> {
         let fail = |reason: String| MasterError::FmuLoad {
             path: path.to_path_buf(),
@@ -46,8 +50,27 @@ impl Slave {
         if !path.is_file() {
             return Err(fail("no such file".into()));
         }
-        let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| fail(e.to_string()))?;
+        // The description alone first: its errors are clearer than those of a full unpack.
+        fmi::import::peek_descr_path(path).map_err(|e| fail(import_error(e)))?;
+        let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| fail(import_error(e)))?;
         let description = import.model_description();
+        let Some(co_simulation) = &description.co_simulation else {
+            return Err(fail(
+                "modelDescription.xml declares no <CoSimulation> interface".into(),
+            ));
+        };
+        let identifier = &co_simulation.model_identifier;
+        let binary = import
+            .shared_lib_path(identifier)
+            .map_err(|e| fail(e.to_string()))?;
+        if !import.archive_path().join(&binary).is_file() {
+            return Err(fail(format!(
+                "the archive has no binary {} for model identifier '{identifier}' on this \
+                 platform (binaries in the archive: {})",
+                binary.display(),
+                binaries(import.archive_path())
+            )));
+        }
         let mut real_refs = HashMap::new();
         let mut integer_refs = HashMap::new();
         for variable in description.get_model_variables() {
@@ -63,7 +86,16 @@ impl Slave {
         }
         let instance = import
             .instantiate_cs(instance_name, false, true)
-            .map_err(|e| fail(format!("fmi2Instantiate failed ({e}); see the FMU's log")))?;
+            .map_err(|e| match e {
+                fmi::Error::Instantiation => fail(format!(
+                    "fmi2Instantiate refused to create an instance for GUID {} of \
+                     modelDescription.xml; the FMU logged why (at error level, log target \
+                     '{instance_name}'). The usual cause is a modelDescription.xml and a binary \
+                     from different builds (GUID mismatch)",
+                    description.guid
+                )),
+                e => fail(format!("cannot load the binary {}: {e}", binary.display())),
+            })?;
         Ok(Self {
             instance,
             _import: import,
@@ -215,5 +247,42 @@ impl Slave {
             call,
             status: status.to_string(),
         }
+    }
+}
+
+/// What went wrong opening an FMU archive, in words that point at the file.
+fn import_error(error: fmi::Error) -> String {
+    match error {
+        fmi::Error::Zip(e) => {
+            format!("not a valid .fmu (zip) archive, perhaps truncated or corrupt: {e}")
+        }
+        fmi::Error::ArchiveStructure(e) => format!("no readable modelDescription.xml: {e}"),
+        fmi::Error::Schema(e) => format!("modelDescription.xml is invalid: {e}"),
+        fmi::Error::Io(e) => format!("cannot unpack the archive: {e}"),
+        e => e.to_string(),
+    }
+}
+
+/// The files under `binaries/` of an unpacked FMU, for an error message.
+fn binaries(archive: &Path) -> String {
+    let platforms = std::fs::read_dir(archive.join("binaries"))
+        .into_iter()
+        .flatten();
+    let mut found: Vec<String> = platforms
+        .flatten()
+        .flat_map(|platform| {
+            let name = platform.file_name().to_string_lossy().into_owned();
+            std::fs::read_dir(platform.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+                .map(move |file| format!("{name}/{}", file.file_name().to_string_lossy()))
+        })
+        .collect();
+    found.sort();
+    if found.is_empty() {
+        "none".into()
+    } else {
+        found.join(", ")
     }
 }
