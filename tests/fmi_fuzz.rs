@@ -853,13 +853,19 @@ fn parameters_valid(which: usize, t: &Table, s: &Snap) -> bool {
 fn output_readable(which: usize, t: &Table, s: &Snap) -> Film {
     match which {
         BEARING => bearing_film(t, s),
-        // Before initialization the mechanism is at its initial state, which always exists
-        // for valid parameters; later it may have run out of reach.
+        // Before initialization the mechanism is at its initial state, which exists for
+        // valid parameters and has finite outputs for tame ones; later it may have run out of
+        // reach.
         _ if !s.initialized => {
-            if crank_parameters_valid(t, s) {
-                Film::Yes
-            } else {
-                Film::No
+            let tame = t
+                .vars
+                .iter()
+                .filter(|v| v.causality == Causality::Parameter && v.ty == Ty::Real)
+                .all(|v| s.reals[&v.vr].abs() <= 1e3);
+            match (crank_parameters_valid(t, s), tame) {
+                (false, _) => Film::No,
+                (true, true) => Film::Yes,
+                (true, false) => Film::Maybe,
             }
         }
         _ => Film::Maybe,
