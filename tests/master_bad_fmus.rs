@@ -4,9 +4,10 @@
 //! shared library. A refused instance's own reason (logged by the FMU) reaches the host's log.
 //! Needs fmu-build/*.fmu (`cargo xtask test` builds them first).
 
+mod common;
+
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, OnceLock};
 
 use lubejoint::master::{run, CoSimulationSetup, Coupling, MasterError, Slave};
 use tempfile::TempDir;
@@ -100,34 +101,6 @@ fn without(entries: &[(String, Vec<u8>)], prefix: &str) -> Vec<(String, Vec<u8>)
         .collect()
 }
 
-/// Records what reaches the `log` crate (where the importer forwards the FMU's messages).
-struct Capture(Mutex<Vec<(log::Level, String, String)>>);
-
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        let entry = (
-            record.level(),
-            record.target().to_owned(),
-            record.args().to_string(),
-        );
-        self.0.lock().unwrap().push(entry);
-    }
-    fn flush(&self) {}
-}
-
-fn host_log() -> &'static Capture {
-    static CAPTURE: OnceLock<&'static Capture> = OnceLock::new();
-    CAPTURE.get_or_init(|| {
-        let capture: &'static Capture = Box::leak(Box::new(Capture(Mutex::new(Vec::new()))));
-        log::set_logger(capture).expect("the only logger of this test binary");
-        log::set_max_level(log::LevelFilter::Trace);
-        capture
-    })
-}
-
 #[test]
 fn the_packaged_fmus_load() {
     for identifier in IDENTIFIERS {
@@ -211,7 +184,7 @@ fn a_missing_or_invalid_model_description_is_named() {
 #[test]
 fn a_guid_that_does_not_match_the_binary_is_refused_with_the_fmus_reason() {
     let dir = tempfile::tempdir().unwrap();
-    let capture = host_log();
+    common::host_log::install();
     for identifier in IDENTIFIERS {
         let Some(entries) = entries(identifier) else {
             return;
@@ -229,10 +202,10 @@ fn a_guid_that_does_not_match_the_binary_is_refused_with_the_fmus_reason() {
             &["fmi2Instantiate refused", altered_guid, "GUID mismatch"],
         );
         // The FMU's own words, through the importer's logger callback.
-        let logged = capture.0.lock().unwrap().clone();
-        let reason = logged.iter().find(|(level, target, text)| {
-            *level == log::Level::Error && *target == instance && text.contains(altered_guid)
-        });
+        let logged = common::host_log::records_of(&instance);
+        let reason = logged
+            .iter()
+            .find(|(level, _, text)| *level == log::Level::Error && text.contains(altered_guid));
         let (_, _, reason) = reason.unwrap_or_else(|| panic!("no FMU log for {instance}"));
         assert_mentions(reason, &["does not match this binary", guid]);
     }

@@ -6,6 +6,7 @@ use fmi::fmi2::instance::{Common, InstanceCS};
 use fmi::traits::FmiImport;
 use std::path::PathBuf;
 
+pub mod host_log;
 pub mod raw;
 
 pub const FMU: &str = "JournalBearing";
