@@ -3,7 +3,9 @@
 //! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
-//! * `test`     `fmu`, `validate`, then `cargo test --release` with the FMU tests required to run
+//! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
+//!   then `memcheck`
+//! * `memcheck` a full life cycle of every FMU under valgrind memcheck (no error, no leak)
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
 //!
 //! One library binary serves every FMU (it dispatches on the GUID), so packaging copies the
@@ -12,6 +14,7 @@
 //! change here.
 
 mod fmu;
+mod memcheck;
 mod system;
 mod validate;
 
@@ -36,10 +39,12 @@ fn main() -> ExitCode {
         Some("validate") => validate::validate(),
         Some("test") => fmu::build_fmus()
             .and_then(|_| validate::validate())
-            .and_then(|_| fmu::cargo_test(&args[1..])),
+            .and_then(|_| fmu::cargo_test(&args[1..]))
+            .and_then(|_| memcheck::memcheck()),
+        Some("memcheck") => memcheck::memcheck(),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | reproduce [cosim reproduce args]"
+            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | memcheck | reproduce [cosim reproduce args]"
                 .into(),
         ),
     };
