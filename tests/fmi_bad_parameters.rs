@@ -150,15 +150,7 @@ fn slider_crank_refuses_out_of_range_parameters() {
     let Some([_, crank]) = raw_fmus() else {
         return;
     };
-    for name in [
-        "crank_length",
-        "rod_length",
-        "crank_inertia",
-        "rod_inertia",
-        "crank_mass",
-        "rod_mass",
-        "slider_mass",
-    ] {
+    for name in CRANK_POSITIVE {
         for value in [0.0, -1.0, f64::NAN] {
             assert_refused(&crank, &[(name, Real(value))], MUST_BE_POSITIVE);
         }

@@ -145,6 +145,11 @@ impl Table {
         self.of(ty).find(|v| v.vr == vr)
     }
 
+    /// The start value of `vr` (0 if it has none or does not exist).
+    fn start(&self, ty: Ty, vr: u32) -> f64 {
+        self.find(ty, vr).and_then(|v| v.start).unwrap_or(0.0)
+    }
+
     fn vr(&self, name: &str) -> u32 {
         self.vars
             .iter()
@@ -215,6 +220,54 @@ enum Real {
 enum Int {
     Lit(i32),
     Start,
+}
+
+/// A generated value for a fmi2SetXXX of type `TY`.
+trait Settable: Copy {
+    type Raw: Copy;
+    const TY: Ty;
+    /// The value passed, given the variable's start value.
+    fn raw(self, start: f64) -> Self::Raw;
+    /// Records a value the FMU took.
+    fn store(snap: &mut Snap, vr: u32, raw: Self::Raw);
+}
+
+impl Settable for Real {
+    type Raw = f64;
+    const TY: Ty = Ty::Real;
+    fn raw(self, start: f64) -> f64 {
+        match self {
+            Real::Lit(x) => x,
+            Real::Start(factor) => factor * start,
+        }
+    }
+    fn store(snap: &mut Snap, vr: u32, raw: f64) {
+        snap.reals.insert(vr, raw);
+    }
+}
+
+impl Settable for Int {
+    type Raw = i32;
+    const TY: Ty = Ty::Integer;
+    fn raw(self, start: f64) -> i32 {
+        match self {
+            Int::Lit(n) => n,
+            Int::Start => start as i32,
+        }
+    }
+    fn store(snap: &mut Snap, vr: u32, raw: i32) {
+        snap.ints.insert(vr, raw);
+    }
+}
+
+/// fmi2Boolean values as they are (neither FMU has a Boolean variable to store them in).
+impl Settable for i32 {
+    type Raw = i32;
+    const TY: Ty = Ty::Boolean;
+    fn raw(self, _: f64) -> i32 {
+        self
+    }
+    fn store(_: &mut Snap, _: u32, _: i32) {}
 }
 
 /// Array arguments: `n = 0` instead of the length, NULL instead of the arrays.
@@ -819,17 +872,9 @@ fn bearing_film(t: &Table, s: &Snap) -> Film {
 fn crank_parameters_valid(t: &Table, s: &Snap) -> bool {
     let r = |name| s.real(t, name);
     let (crank, rod, com) = (r("crank_length"), r("rod_length"), r("rod_com"));
-    [
-        "crank_length",
-        "rod_length",
-        "crank_inertia",
-        "rod_inertia",
-        "crank_mass",
-        "rod_mass",
-        "slider_mass",
-    ]
-    .into_iter()
-    .all(|name| positive(r(name)))
+    common::CRANK_POSITIVE
+        .into_iter()
+        .all(|name| positive(r(name)))
         && rod > crank
         && com.is_finite()
         && (0.0..=rod).contains(&com)
@@ -901,6 +946,17 @@ fn may_set(var: &Var, phase: Phase) -> bool {
         Causality::Input => WRITABLE.contains(&phase),
         Causality::Parameter => matches!(phase, Instantiated | Initialization),
         _ => false,
+    }
+}
+
+/// What a call allowed only in `phases` must answer when the gate is closed (Some), for an
+/// instance in `phase` (None: unknown); None when it is open.
+fn gate(phase: Option<Phase>, phases: &[Phase]) -> Option<Allowed> {
+    match phase {
+        None => Some(Allowed::any_valid()),
+        Some(Fatal) => Some(Allowed::of(&[ERROR_STATUS, FATAL_STATUS])),
+        Some(p) if !phases.contains(&p) => Some(Allowed::only(ERROR_STATUS)),
+        Some(_) => None,
     }
 }
 
@@ -1016,6 +1072,15 @@ type Check = Result<(), String>;
 
 fn fail<T>(message: String) -> Result<T, String> {
     Err(message)
+}
+
+/// An output argument, or NULL.
+fn out<T>(null: bool, value: &mut T) -> *mut T {
+    if null {
+        std::ptr::null_mut()
+    } else {
+        value
+    }
 }
 
 fn same(a: f64, b: f64) -> bool {
@@ -1141,6 +1206,27 @@ impl<'w> Exec<'w> {
         }
     }
 
+    /// The reference's phase of the instance in `slot` (None: no instance, or unknown).
+    fn phase(&self, slot: Slot) -> Option<Phase> {
+        let instance = self.slots.get(slot)?.as_ref()?;
+        instance.snap.as_ref().map(|s| s.phase)
+    }
+
+    fn gate(&self, slot: Slot, phases: &[Phase]) -> Option<Allowed> {
+        gate(self.phase(slot), phases)
+    }
+
+    fn resolve_refs<'r>(
+        &self,
+        slot: Slot,
+        ty: Ty,
+        refs: impl IntoIterator<Item = &'r Ref>,
+    ) -> Vec<u32> {
+        refs.into_iter()
+            .map(|&r| self.resolve_ref(slot, ty, r))
+            .collect()
+    }
+
     fn resolve_state(&self, slot: Slot, r: StateRef) -> (fmi2FMUstate, Resolved) {
         let own = |s: Slot| self.slots.get(s).and_then(Option::as_ref);
         match r {
@@ -1160,6 +1246,27 @@ impl<'w> Exec<'w> {
             StateRef::Foreign => (self.zeroed[8..].as_ptr() as fmi2FMUstate, Resolved::Alien),
             StateRef::Null => (std::ptr::null_mut(), Resolved::Null),
         }
+    }
+
+    /// Records the state `func` made or overwrote: (how its target resolved, the pointer
+    /// passed in, the pointer handed back), holding `snap`.
+    fn adopt_state(
+        &mut self,
+        slot: Slot,
+        (resolved, existing, pointer): (Resolved, fmi2FMUstate, fmi2FMUstate),
+        snap: Option<Snap>,
+        func: &str,
+    ) -> Check {
+        let instance = self.slots[slot].as_mut().unwrap();
+        match resolved {
+            Resolved::Own(i) if pointer == existing => instance.states[i].1 = snap,
+            Resolved::Own(_) => return fail(format!("{func} moved an existing state")),
+            _ if pointer.is_null() || instance.states.iter().any(|s| s.0 == pointer) => {
+                return fail(format!("{func} returned {pointer:?}"));
+            }
+            _ => instance.states.push((pointer, snap)),
+        }
+        Ok(())
     }
 
     /// Checks a status against what a component that is not a live instance must answer.
@@ -1271,26 +1378,10 @@ impl<'w> Exec<'w> {
             BEARING
         };
         // The reference's view of the phase, for the state-machine gates.
-        let phase = live
-            .then(|| {
-                self.slots[slot]
-                    .as_ref()
-                    .unwrap()
-                    .snap
-                    .as_ref()
-                    .map(|s| s.phase)
-            })
-            .flatten();
+        let phase = self.phase(slot);
         let known = phase.is_some();
         // What a call gated on `phases` must answer when the gate is closed (Some) or open.
-        let gate = |phases: &[Phase]| -> Option<Allowed> {
-            match phase {
-                None => Some(Allowed::any_valid()),
-                Some(Fatal) => Some(Allowed::of(&[ERROR_STATUS, FATAL_STATUS])),
-                Some(p) if !phases.contains(&p) => Some(Allowed::only(ERROR_STATUS)),
-                Some(_) => None,
-            }
-        };
+        let gate = |phases: &[Phase]| gate(phase, phases);
         let error = Allowed::only(ERROR_STATUS);
         // SAFETY (for every call below): `c` is NULL, zeroed memory, or a live instance of
         // `lib`; every array holds the length passed with it.
@@ -1438,90 +1529,19 @@ impl<'w> Exec<'w> {
                     (status, allowed)
                 }
                 Op::SetReal(_, pairs, arrays) => {
-                    let vrs: Vec<u32> = pairs
-                        .iter()
-                        .map(|(r, _)| self.resolve_ref(slot, Ty::Real, *r))
-                        .collect();
-                    let values: Vec<f64> = pairs
-                        .iter()
-                        .zip(&vrs)
-                        .map(|((_, v), vr)| match *v {
-                            Real::Lit(x) => x,
-                            Real::Start(f) => {
-                                f * table
-                                    .find(Ty::Real, *vr)
-                                    .and_then(|v| v.start)
-                                    .unwrap_or(0.0)
-                            }
-                        })
-                        .collect();
-                    let (n, p_vr, p_values) = arrays.pointers(&vrs, &values);
-                    let status = lib.fmi2SetReal(c, p_vr, n, p_values);
-                    let allowed = self.set_expectation(
-                        slot,
-                        Ty::Real,
-                        arrays,
-                        &vrs,
-                        gate(WRITABLE),
-                        |snap, vr, i| {
-                            snap.reals.insert(vr, values[i]);
-                        },
-                    );
-                    (status, allowed)
+                    let call = |n, vrs, values| lib.fmi2SetReal(c, vrs, n, values);
+                    self.set_values(slot, pairs, arrays, call)
                 }
                 Op::SetInteger(_, pairs, arrays) => {
-                    let vrs: Vec<u32> = pairs
-                        .iter()
-                        .map(|(r, _)| self.resolve_ref(slot, Ty::Integer, *r))
-                        .collect();
-                    let values: Vec<i32> = pairs
-                        .iter()
-                        .zip(&vrs)
-                        .map(|((_, v), vr)| match *v {
-                            Int::Lit(x) => x,
-                            Int::Start => table
-                                .find(Ty::Integer, *vr)
-                                .and_then(|v| v.start)
-                                .unwrap_or(0.0) as i32,
-                        })
-                        .collect();
-                    let (n, p_vr, p_values) = arrays.pointers(&vrs, &values);
-                    let status = lib.fmi2SetInteger(c, p_vr, n, p_values);
-                    let allowed = self.set_expectation(
-                        slot,
-                        Ty::Integer,
-                        arrays,
-                        &vrs,
-                        gate(WRITABLE),
-                        |snap, vr, i| {
-                            snap.ints.insert(vr, values[i]);
-                        },
-                    );
-                    (status, allowed)
+                    let call = |n, vrs, values| lib.fmi2SetInteger(c, vrs, n, values);
+                    self.set_values(slot, pairs, arrays, call)
                 }
                 Op::SetBoolean(_, pairs, arrays) => {
-                    let vrs: Vec<u32> = pairs
-                        .iter()
-                        .map(|(r, _)| self.resolve_ref(slot, Ty::Boolean, *r))
-                        .collect();
-                    let values: Vec<i32> = pairs.iter().map(|(_, v)| *v).collect();
-                    let (n, p_vr, p_values) = arrays.pointers(&vrs, &values);
-                    let status = lib.fmi2SetBoolean(c, p_vr, n, p_values);
-                    let allowed = self.set_expectation(
-                        slot,
-                        Ty::Boolean,
-                        arrays,
-                        &vrs,
-                        gate(WRITABLE),
-                        |_, _, _| {},
-                    );
-                    (status, allowed)
+                    let call = |n, vrs, values| lib.fmi2SetBoolean(c, vrs, n, values);
+                    self.set_values(slot, pairs, arrays, call)
                 }
                 Op::SetString(_, pairs, arrays) => {
-                    let vrs: Vec<u32> = pairs
-                        .iter()
-                        .map(|(r, _)| self.resolve_ref(slot, Ty::String, *r))
-                        .collect();
+                    let vrs = self.resolve_refs(slot, Ty::String, pairs.iter().map(|p| &p.0));
                     let strings: Vec<Option<CString>> = pairs
                         .iter()
                         .map(|(_, s)| s.as_ref().map(|s| CString::new(s.as_str()).unwrap()))
@@ -1530,87 +1550,66 @@ impl<'w> Exec<'w> {
                         .iter()
                         .map(|s| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()))
                         .collect();
-                    let (n, p_vr, p_values) = arrays.pointers(&vrs, &pointers);
-                    let status = lib.fmi2SetString(c, p_vr, n, p_values);
-                    let null_string =
-                        n > 0 && !arrays.null_values && strings.iter().any(Option::is_none);
-                    let allowed = if null_string && !(arrays.null_refs) {
-                        error
-                    } else {
-                        self.set_expectation(
-                            slot,
-                            Ty::String,
-                            arrays,
-                            &vrs,
-                            gate(WRITABLE),
-                            |_, _, _| {},
-                        )
-                    };
-                    (status, allowed)
+                    let call = |n, vrs, values| lib.fmi2SetString(c, vrs, n, values);
+                    let (status, allowed) = self.set_call(
+                        slot,
+                        Ty::String,
+                        arrays,
+                        &vrs,
+                        &pointers,
+                        call,
+                        |_, _, _| {},
+                    );
+                    // A NULL string in well-formed arrays is refused before anything else.
+                    let null_string = !(arrays.zero || arrays.null_refs || arrays.null_values)
+                        && strings.iter().any(Option::is_none);
+                    (status, if null_string { error } else { allowed })
                 }
                 Op::GetReal(_, refs, arrays) => {
-                    let vrs: Vec<u32> = refs
-                        .iter()
-                        .map(|r| self.resolve_ref(slot, Ty::Real, *r))
-                        .collect();
-                    let mut out = vec![f64::from_bits(0x7ff8_dead_beef_0001); vrs.len()];
-                    let (n, p_vr, p_out) = arrays.pointers_mut(&vrs, &mut out);
-                    let status = lib.fmi2GetReal(c, p_vr, n, p_out);
-                    let allowed =
-                        self.get_expectation(slot, Ty::Real, arrays, &vrs, gate(READABLE));
-                    if status == OK && known && n > 0 {
+                    let vrs = self.resolve_refs(slot, Ty::Real, refs);
+                    let call = |n, vrs, out| lib.fmi2GetReal(c, vrs, n, out);
+                    let sentinel = f64::from_bits(0x7ff8_dead_beef_0001);
+                    let (status, allowed, out) =
+                        self.get_call(slot, Ty::Real, arrays, &vrs, sentinel, call);
+                    if status == OK && known && !arrays.zero {
                         self.check_reals(slot, &vrs, &out)?;
                     }
                     (status, allowed)
                 }
                 Op::GetInteger(_, refs, arrays) => {
-                    let vrs: Vec<u32> = refs
-                        .iter()
-                        .map(|r| self.resolve_ref(slot, Ty::Integer, *r))
-                        .collect();
-                    let mut out = vec![i32::MIN + 7; vrs.len()];
-                    let (n, p_vr, p_out) = arrays.pointers_mut(&vrs, &mut out);
-                    let status = lib.fmi2GetInteger(c, p_vr, n, p_out);
-                    let allowed =
-                        self.get_expectation(slot, Ty::Integer, arrays, &vrs, gate(READABLE));
-                    if status == OK && known && n > 0 {
+                    let vrs = self.resolve_refs(slot, Ty::Integer, refs);
+                    let call = |n, vrs, out| lib.fmi2GetInteger(c, vrs, n, out);
+                    let (status, allowed, out) =
+                        self.get_call(slot, Ty::Integer, arrays, &vrs, i32::MIN + 7, call);
+                    if status == OK && known && !arrays.zero {
                         let snap = self.slots[slot].as_ref().unwrap().snap.as_ref().unwrap();
-                        for (vr, got) in vrs.iter().zip(&out) {
-                            if snap.ints[vr] != *got {
-                                return fail(format!(
-                                    "integer {vr} reads {got}, was set to {}",
-                                    snap.ints[vr]
-                                ));
-                            }
+                        if let Some((vr, got)) = vrs
+                            .iter()
+                            .zip(&out)
+                            .find(|(vr, got)| snap.ints[vr] != **got)
+                        {
+                            return fail(format!(
+                                "integer {vr} reads {got}, was set to {}",
+                                snap.ints[vr]
+                            ));
                         }
                     }
                     (status, allowed)
                 }
                 Op::GetBoolean(_, refs, arrays) => {
-                    let vrs: Vec<u32> = refs
-                        .iter()
-                        .map(|r| self.resolve_ref(slot, Ty::Boolean, *r))
-                        .collect();
-                    let mut out = vec![0; vrs.len()];
-                    let (n, p_vr, p_out) = arrays.pointers_mut(&vrs, &mut out);
-                    let status = lib.fmi2GetBoolean(c, p_vr, n, p_out);
-                    (
-                        status,
-                        self.get_expectation(slot, Ty::Boolean, arrays, &vrs, gate(READABLE)),
-                    )
+                    let vrs = self.resolve_refs(slot, Ty::Boolean, refs);
+                    let call = |n, vrs, out| lib.fmi2GetBoolean(c, vrs, n, out);
+                    let (status, allowed, _) =
+                        self.get_call(slot, Ty::Boolean, arrays, &vrs, 0, call);
+                    (status, allowed)
                 }
                 Op::GetString(_, refs, arrays) => {
-                    let vrs: Vec<u32> = refs
-                        .iter()
-                        .map(|r| self.resolve_ref(slot, Ty::String, *r))
-                        .collect();
-                    let mut out: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
-                    let (n, p_vr, p_out) = arrays.pointers_mut(&vrs, &mut out);
-                    let status = lib.fmi2GetString(c, p_vr, n, p_out);
-                    (
-                        status,
-                        self.get_expectation(slot, Ty::String, arrays, &vrs, gate(READABLE)),
-                    )
+                    let vrs = self.resolve_refs(slot, Ty::String, refs);
+                    let call = |n, vrs, out| lib.fmi2GetString(c, vrs, n, out);
+                    let null: fmi2String = std::ptr::null();
+                    let (status, allowed, _) =
+                        self.get_call(slot, Ty::String, arrays, &vrs, null, call);
+                    (status, allowed)
                 }
                 Op::DoStep { time, step, .. } => {
                     let current = self
@@ -1686,12 +1685,7 @@ impl<'w> Exec<'w> {
                 } => {
                     let (existing, resolved) = self.resolve_state(slot, *into);
                     let mut pointer = existing;
-                    let argument = if *null_pointer {
-                        std::ptr::null_mut()
-                    } else {
-                        &mut pointer as *mut fmi2FMUstate
-                    };
-                    let status = lib.fmi2GetFMUstate(c, argument);
+                    let status = lib.fmi2GetFMUstate(c, out(*null_pointer, &mut pointer));
                     let allowed = if *null_pointer {
                         error
                     } else {
@@ -1701,24 +1695,9 @@ impl<'w> Exec<'w> {
                         })
                     };
                     if live && status == OK && allowed.contains(OK) {
-                        let instance = self.slots[slot].as_mut().unwrap();
-                        let snap = instance.snap.clone();
-                        match resolved {
-                            Resolved::Own(i) => {
-                                if pointer != existing {
-                                    return fail("fmi2GetFMUstate moved an existing state".into());
-                                }
-                                instance.states[i].1 = snap;
-                            }
-                            _ => {
-                                if pointer.is_null()
-                                    || instance.states.iter().any(|s| s.0 == pointer)
-                                {
-                                    return fail(format!("fmi2GetFMUstate returned {pointer:?}"));
-                                }
-                                instance.states.push((pointer, snap));
-                            }
-                        }
+                        let snap = self.slots[slot].as_ref().unwrap().snap.clone();
+                        let made = (resolved, existing, pointer);
+                        self.adopt_state(slot, made, snap, "fmi2GetFMUstate")?;
                     }
                     (status, allowed)
                 }
@@ -1742,12 +1721,7 @@ impl<'w> Exec<'w> {
                 } => {
                     let (existing, resolved) = self.resolve_state(slot, *state);
                     let mut pointer = existing;
-                    let argument = if *null_pointer {
-                        std::ptr::null_mut()
-                    } else {
-                        &mut pointer as *mut fmi2FMUstate
-                    };
-                    let status = lib.fmi2FreeFMUstate(c, argument);
+                    let status = lib.fmi2FreeFMUstate(c, out(*null_pointer, &mut pointer));
                     let allowed = match (null_pointer, resolved) {
                         (true, _) => error,
                         (false, Resolved::Null) => Allowed::only(OK),
@@ -1830,6 +1804,69 @@ impl<'w> Exec<'w> {
 
     fn snap(&mut self, slot: Slot) -> &mut Snap {
         self.slots[slot].as_mut().unwrap().snap.as_mut().unwrap()
+    }
+
+    /// fmi2SetReal, fmi2SetInteger or fmi2SetBoolean of `pairs` through `call`.
+    fn set_values<V: Settable>(
+        &mut self,
+        slot: Slot,
+        pairs: &[(Ref, V)],
+        arrays: &Arrays,
+        call: impl FnOnce(usize, *const u32, *const V::Raw) -> fmi2Status,
+    ) -> (fmi2Status, Allowed) {
+        let table = self.table(slot);
+        let vrs = self.resolve_refs(slot, V::TY, pairs.iter().map(|p| &p.0));
+        let values: Vec<V::Raw> = pairs
+            .iter()
+            .zip(&vrs)
+            .map(|((_, v), &vr)| v.raw(table.start(V::TY, vr)))
+            .collect();
+        let apply = |snap: &mut Snap, vr, i: usize| V::store(snap, vr, values[i]);
+        self.set_call(slot, V::TY, arrays, &vrs, &values, call, apply)
+    }
+
+    /// A fmi2SetXXX: `call(n, vrs, values)` with the arrays as `arrays` says, and what the
+    /// reference allows (see [`Exec::set_expectation`]).
+    #[allow(clippy::too_many_arguments)]
+    fn set_call<T>(
+        &mut self,
+        slot: Slot,
+        ty: Ty,
+        arrays: &Arrays,
+        vrs: &[u32],
+        values: &[T],
+        call: impl FnOnce(usize, *const u32, *const T) -> fmi2Status,
+        apply: impl FnMut(&mut Snap, u32, usize),
+    ) -> (fmi2Status, Allowed) {
+        let (n, p_vrs, p_values) = arrays.pointers(vrs, values);
+        let status = call(n, p_vrs, p_values);
+        let closed = self.gate(slot, WRITABLE);
+        (
+            status,
+            self.set_expectation(slot, ty, arrays, vrs, closed, apply),
+        )
+    }
+
+    /// A fmi2GetXXX into a buffer filled with `fill`: its status, what the reference allows
+    /// and the buffer.
+    fn get_call<T: Clone>(
+        &self,
+        slot: Slot,
+        ty: Ty,
+        arrays: &Arrays,
+        vrs: &[u32],
+        fill: T,
+        call: impl FnOnce(usize, *const u32, *mut T) -> fmi2Status,
+    ) -> (fmi2Status, Allowed, Vec<T>) {
+        let mut out = vec![fill; vrs.len()];
+        let (n, p_vrs, p_out) = arrays.pointers_mut(vrs, &mut out);
+        let status = call(n, p_vrs, p_out);
+        let closed = self.gate(slot, READABLE);
+        (
+            status,
+            self.get_expectation(slot, ty, arrays, vrs, closed),
+            out,
+        )
     }
 
     /// The statuses of a fmi2SetXXX on a live instance; applies what the FMU applies (in
@@ -1933,14 +1970,6 @@ impl<'w> Exec<'w> {
         let mut integer = -77;
         let mut boolean = -77;
         let mut string: fmi2String = std::ptr::null();
-        /// The output argument, or NULL.
-        fn out<T>(null: bool, value: &mut T) -> *mut T {
-            if null {
-                std::ptr::null_mut()
-            } else {
-                value
-            }
-        }
         let n = null_value;
         let status = unsafe {
             match function {
@@ -2096,11 +2125,7 @@ impl<'w> Exec<'w> {
         };
         let (existing, resolved) = self.resolve_state(slot, into);
         let mut pointer = existing;
-        let argument = if null_pointer {
-            std::ptr::null_mut()
-        } else {
-            &mut pointer as *mut fmi2FMUstate
-        };
+        let argument = out(null_pointer, &mut pointer);
         let (data, size) = match &bytes {
             Some(b) => (b.as_ptr() as *const fmi2Byte, b.len()),
             None => (std::ptr::null(), 16),
@@ -2121,22 +2146,8 @@ impl<'w> Exec<'w> {
             }
         };
         if live && status == OK && allowed.contains(OK) {
-            let content = expect.flatten();
-            let instance = self.slots[slot].as_mut().unwrap();
-            match resolved {
-                Resolved::Own(i) => {
-                    if pointer != existing {
-                        return fail("fmi2DeSerializeFMUstate moved an existing state".into());
-                    }
-                    instance.states[i].1 = content;
-                }
-                _ => {
-                    if pointer.is_null() || instance.states.iter().any(|s| s.0 == pointer) {
-                        return fail(format!("fmi2DeSerializeFMUstate returned {pointer:?}"));
-                    }
-                    instance.states.push((pointer, content));
-                }
-            }
+            let made = (resolved, existing, pointer);
+            self.adopt_state(slot, made, expect.flatten(), "fmi2DeSerializeFMUstate")?;
         }
         Ok((status, allowed))
     }

@@ -56,6 +56,17 @@ pub fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
     names.iter().map(|name| vr(import, name)).collect()
 }
 
+/// The SliderCrank parameters that must be finite and > 0.
+pub const CRANK_POSITIVE: [&str; 7] = [
+    "crank_length",
+    "rod_length",
+    "crank_inertia",
+    "rod_inertia",
+    "crank_mass",
+    "rod_mass",
+    "slider_mass",
+];
+
 pub const INPUTS: [&str; 5] = ["e_x", "e_y", "v_x", "v_y", "omega"];
 pub const OUTPUTS: [&str; 17] = [
     "F_x",
