@@ -59,6 +59,12 @@ pub trait CoSimModel: Default + Clone + Send + Serialize + DeserializeOwned + 's
     /// one) and build whatever depends on them.
     fn exit_initialization(&mut self) -> Result<(), String>;
 
+    /// Checks a model decoded by fmi2DeSerializeFMUstate, whose bytes may be corrupted: a
+    /// decodable but inconsistent model must be refused here, not fail (or loop) later.
+    fn validate_state(&self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Advance from `time_s` by `step_s` (> 0, checked by the layer).
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError>;
 
@@ -173,6 +179,9 @@ impl<M: CoSimModel> ModelObject for M {
     fn decode_same_type(&self, bytes: &[u8]) -> Result<Box<dyn ModelObject>, String> {
         let model: M = postcard::from_bytes(bytes)
             .map_err(|e| format!("cannot deserialize the model state: {e}"))?;
+        model
+            .validate_state()
+            .map_err(|e| format!("the serialized model state is inconsistent: {e}"))?;
         Ok(Box::new(model))
     }
 }

@@ -193,6 +193,18 @@ impl MechanismIntegrator {
         &self.model
     }
 
+    /// Whether `self` integrates the mechanism of `other` with its step control, from a finite
+    /// state: what an FMU checks a deserialized integrator against (the one its parameters
+    /// build), so corrupted bytes cannot bring a bad step bound or a NaN state.
+    pub fn same_setup(&self, other: &Self) -> bool {
+        let s = &self.solver;
+        self.model == other.model
+            && s.control == other.solver.control
+            && s.t.is_finite()
+            && s.y.iter().chain(s.z.iter()).all(|v| v.is_finite())
+            && s.h_next.is_none_or(|h| h.is_finite() && h > 0.0)
+    }
+
     /// Current time [s].
     pub fn time_s(&self) -> f64 {
         self.solver.t

@@ -27,6 +27,20 @@ impl Film {
         })
     }
 
+    /// Whether `self` is the model `other` is, warm starts aside: what an FMU checks a
+    /// deserialized film against (the one its parameters build).
+    pub fn same_model(&self, other: &Film) -> bool {
+        match (self, other) {
+            (Film::Sommerfeld(a), Film::Sommerfeld(b)) => a.geometry() == b.geometry(),
+            (Film::Gumbel(a), Film::Gumbel(b)) => a.geometry() == b.geometry(),
+            (Film::Dynamic(a), Film::Dynamic(b)) => a.same_model(b),
+            (Film::Finite(a), Film::Finite(b)) => {
+                a.geometry() == b.geometry() && a.options() == b.options()
+            }
+            _ => false,
+        }
+    }
+
     fn inner(&mut self) -> &mut dyn FilmModel {
         match self {
             Film::Sommerfeld(m) => m,

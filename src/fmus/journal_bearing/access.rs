@@ -3,6 +3,7 @@
 use super::variables::*;
 use super::{Evaluation, Failure, JournalBearing};
 use crate::fmi2::{CoSimModel, ModelInfo, StepError, ValueRef};
+use crate::physics::Film;
 
 impl CoSimModel for JournalBearing {
     const INFO: &'static ModelInfo = &INFO;
@@ -103,6 +104,21 @@ impl CoSimModel for JournalBearing {
     /// Builds the film model, which validates every parameter.
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.film().map(|_| ()).map_err(Failure::message)
+    }
+
+    /// A deserialized film must be the one the parameters build (the finite model's warm
+    /// start is checked by the model itself).
+    fn validate_state(&self) -> Result<(), String> {
+        let Some(film) = &self.film else {
+            return Ok(());
+        };
+        let spec = self.parameters.spec()?;
+        let fresh = Film::new(self.parameters.geometry(), &spec).map_err(|e| e.to_string())?;
+        if film.same_model(&fresh) {
+            Ok(())
+        } else {
+            Err("its film model differs from the one its parameters give".into())
+        }
     }
 
     /// Algebraic model: nothing to integrate; evaluating at the step's inputs reports a film

@@ -287,6 +287,22 @@ impl CoSimModel for SliderCrank {
         Ok(())
     }
 
+    /// A deserialized mechanism must be the one its parameters give, in a finite state.
+    fn validate_state(&self) -> Result<(), String> {
+        let Some(integrator) = &self.integrator else {
+            return Ok(());
+        };
+        if integrator.same_setup(&self.parameters.integrator()?) {
+            Ok(())
+        } else {
+            Err(
+                "the mechanism or its step control differs from the one its parameters \
+                 give, or its state is not finite"
+                    .into(),
+            )
+        }
+    }
+
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError> {
         let longest_s = MAX_INTERNAL_STEPS as f64 * Tolerances::default().h_max_s;
         if step_s > longest_s {

@@ -44,6 +44,13 @@ impl Dynamic {
         })
     }
 
+    /// Same geometry, quadrature and rectangle rule (see [`crate::physics::Film::same_model`]).
+    pub fn same_model(&self, other: &Dynamic) -> bool {
+        self.geometry == other.geometry
+            && self.quadrature == other.quadrature
+            && self.rule == other.rule
+    }
+
     pub fn quadrature(&self) -> Quadrature {
         self.quadrature
     }
