@@ -2352,10 +2352,15 @@ fn directional_expectation(
     }
 }
 
+/// A log record must be well-formed, and never report a panic: the layer turns a panic into
+/// fmi2Error, but a model that panics has missed a check.
 fn check_record(record: &common::raw::Record) -> Check {
     let category = record.category.as_deref().unwrap_or("(NULL)");
     if !CATEGORIES.contains(&category) || record.format != "%s" || record.status > FATAL_STATUS {
         return fail(format!("bad log record {record:?}"));
+    }
+    if record.message.contains("panicked") || record.message.contains("internal panic") {
+        return fail(format!("a panic was caught: {}", record.message));
     }
     Ok(())
 }
@@ -2465,5 +2470,136 @@ fn random_call_sequences_follow_the_fmi2_state_machine() {
     }
     if let Err(e) = result {
         panic!("seed {seed} (LUBEJOINT_FUZZ_SEED={seed} reproduces it): {e}");
+    }
+}
+
+/// Every single-bit flip of a serialized FMU state (of each FMU, and of the bearing with the
+/// finite model's warm start and with the rectangle rule; taken right after initialization
+/// and after 20 steps) is either refused by
+/// fmi2DeSerializeFMUstate or gives a state that, once set, answers a read of every output
+/// and a step with a valid status other than fmi2Fatal, without a panic and within the
+/// watchdog's limit.
+#[test]
+fn every_bit_flip_of_a_serialized_state_is_refused_or_harmless() {
+    let Some(fmus) = common::raw_fmus() else {
+        return;
+    };
+    start_watchdog(Duration::from_secs(env(
+        "LUBEJOINT_FUZZ_CALL_TIMEOUT_S",
+        20,
+    )));
+    let configurations: [(usize, &[(&str, i32)]); 4] = [
+        (BEARING, &[]),
+        (BEARING, &[("model", 4), ("n_theta", 12), ("n_z", 6)]),
+        (BEARING, &[("quadrature", 2), ("quadrature_points", 50)]),
+        (1, &[]),
+    ];
+    let cases = configurations
+        .iter()
+        .flat_map(|&(which, integers)| [0, 20].map(|steps| (which, integers, steps)));
+    for (which, integers, steps) in cases {
+        let fmu = &fmus[which];
+        let table = Table::parse(&fmu.model_description_xml());
+        let outputs: Vec<u32> = table
+            .of(Ty::Real)
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.vr)
+            .collect();
+        let inputs: Vec<u32> = table
+            .of(Ty::Real)
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.vr)
+            .collect();
+        let records = Records::default();
+        let c = fmu.instantiate(c"flips", &records, false);
+        assert!(!c.is_null());
+        let lib = &fmu.lib;
+        let h = 1e-5;
+        let (mut accepted, mut refused, mut size) = (0, 0, 0);
+        // SAFETY: a live instance and its own states; arrays of the lengths passed.
+        unsafe {
+            assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(lib.fmi2EnterInitializationMode(c), OK);
+            for &(name, value) in integers {
+                let vr = table.vr(name);
+                assert_eq!(lib.fmi2SetInteger(c, &vr, 1, &value), OK);
+            }
+            assert_eq!(lib.fmi2ExitInitializationMode(c), OK);
+            // A working point: e at half the clearance for the bearing, a stiff joint for
+            // the mechanism (the first inputs are F_x, F_y, K_xx, ...).
+            let point: Vec<f64> = (0..inputs.len())
+                .map(|i| match (which, i) {
+                    (BEARING, 0) => 1e-5,
+                    (BEARING, 1) => -3e-6,
+                    (BEARING, 4) => 200.0,
+                    (BEARING, _) => 1e-4,
+                    (_, 2 | 5) => 1e6,
+                    (_, 6 | 9) => 1e3,
+                    _ => 0.0,
+                })
+                .collect();
+            assert_eq!(
+                lib.fmi2SetReal(c, inputs.as_ptr(), inputs.len(), point.as_ptr()),
+                OK
+            );
+            for k in 0..steps {
+                assert_eq!(lib.fmi2DoStep(c, k as f64 * h, h, 1), OK);
+            }
+            let mut good: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(lib.fmi2GetFMUstate(c, &mut good), OK);
+            assert_eq!(lib.fmi2SerializedFMUstateSize(c, good, &mut size), OK);
+            let mut bytes = vec![0 as fmi2Byte; size];
+            assert_eq!(
+                lib.fmi2SerializeFMUstate(c, good, bytes.as_mut_ptr(), size),
+                OK
+            );
+            let mut y = vec![0.0; outputs.len()];
+            for bit in 0..8 * size {
+                *RUNNING.lock().unwrap() = Some((
+                    Instant::now(),
+                    format!(
+                        "{} {integers:?} after {steps} steps: bit {bit} flipped",
+                        fmu.identifier
+                    ),
+                ));
+                let mut flipped = bytes.clone();
+                flipped[bit / 8] ^= 1 << (bit % 8);
+                let mut state: fmi2FMUstate = std::ptr::null_mut();
+                let status = lib.fmi2DeSerializeFMUstate(c, flipped.as_ptr(), size, &mut state);
+                if status == OK {
+                    accepted += 1;
+                    assert_eq!(lib.fmi2SetFMUstate(c, state), OK, "bit {bit}");
+                    let n = outputs.len();
+                    let statuses = [
+                        lib.fmi2GetReal(c, outputs.as_ptr(), n, y.as_mut_ptr()),
+                        lib.fmi2DoStep(c, steps as f64 * h, 1e-9, 1),
+                        lib.fmi2GetReal(c, outputs.as_ptr(), n, y.as_mut_ptr()),
+                    ];
+                    assert!(
+                        statuses.iter().all(|&s| s < FATAL_STATUS),
+                        "bit {bit}: {statuses:?}"
+                    );
+                    assert_eq!(lib.fmi2FreeFMUstate(c, &mut state), OK);
+                } else {
+                    assert_eq!(status, ERROR_STATUS, "bit {bit}");
+                    refused += 1;
+                }
+                assert_eq!(lib.fmi2SetFMUstate(c, good), OK, "bit {bit}");
+                let mut records = records.lock().unwrap();
+                for record in records.iter() {
+                    if let Err(message) = check_record(record) {
+                        panic!("{} {integers:?}, bit {bit}: {message}", fmu.identifier);
+                    }
+                }
+                records.clear();
+            }
+            *RUNNING.lock().unwrap() = None;
+            lib.fmi2FreeInstance(c);
+        }
+        eprintln!(
+            "bit flips of a {size}-byte {} {integers:?} state after {steps} steps: {accepted} \
+             accepted and harmless, {refused} refused",
+            fmu.identifier
+        );
     }
 }
