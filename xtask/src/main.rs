@@ -4,9 +4,10 @@
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
-//!   then the fmpy harness (`tests/fmpy`, pytest in the venv); prints the counts of each and
-//!   their total
+//!   then the fmpy harness (`tests/fmpy`, pytest in the venv), then `memcheck`; prints the
+//!   counts of each and their total
 //! * `fmpy`     `fmu`, then the fmpy harness alone
+//! * `memcheck` a full life cycle of every FMU under valgrind memcheck (no error, no leak)
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
 //! * `bench`    `fmu`, then `cosim bench` (run times through the FMUs and monolithic, side by
 //!   side; the physics kernels have criterion benches: `cargo bench`)
@@ -18,6 +19,7 @@
 
 mod fmu;
 mod harness;
+mod memcheck;
 mod system;
 mod validate;
 
@@ -64,14 +66,15 @@ impl std::fmt::Display for Counts {
 }
 
 /// `cargo xtask test`: the Rust tests, then the fmpy harness even when they failed, so one
-/// run reports both.
+/// run reports both, then the memory check.
 fn test(extra: &[String]) -> Result {
     fmu::build_fmus()?;
     validate::validate()?;
     let (rust, rust_result) = fmu::cargo_test(extra);
     let (fmpy, fmpy_result) = harness::pytest();
     println!("total: {}", rust + fmpy);
-    rust_result.and(fmpy_result)
+    rust_result.and(fmpy_result)?;
+    memcheck::memcheck()
 }
 
 fn main() -> ExitCode {
@@ -82,10 +85,11 @@ fn main() -> ExitCode {
         Some("validate") => validate::validate(),
         Some("test") => test(&args[1..]),
         Some("fmpy") => fmu::build_fmus().and_then(|_| harness::pytest().1),
+        Some("memcheck") => memcheck::memcheck(),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         Some("bench") => fmu::build_fmus().and_then(|_| fmu::cosim("bench", &args[1..])),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | fmpy | reproduce [cosim reproduce args] | bench [cosim bench args]"
+            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | fmpy | memcheck | reproduce [cosim reproduce args] | bench [cosim bench args]"
                 .into(),
         ),
     };

@@ -4,6 +4,8 @@
 
 pub mod variables;
 
+use std::borrow::Cow;
+
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +46,11 @@ const REAL_PARAMETERS: [ValueRef; 11] = [
     CRANK_SPEED_0,
     TOLERANCE,
 ];
+
+/// Most internal steps in one fmi2DoStep. A communication step of the paper's runs needs a few
+/// hundred; the limit keeps a huge or runaway step from holding the importer for minutes (at
+/// most ~5 s), and with the largest internal step it bounds the communication step.
+const MAX_INTERNAL_STEPS: u64 = 100_000;
 
 fn real_slot(vr: ValueRef) -> Option<usize> {
     REAL_PARAMETERS.iter().position(|&p| p == vr)
@@ -118,8 +125,7 @@ impl RawParameters {
             drive,
         };
         parameters.validate().map_err(|e| {
-            // The mechanism names its parameters by their symbols (DESIGN.md section 3); an
-            // FMU user knows them by the variable names.
+            // Name the FMU variable, not the symbol of DESIGN.md the mechanism uses.
             let name = match e.name {
                 "r" => "crank_length",
                 "l" => "rod_length",
@@ -132,9 +138,17 @@ impl RawParameters {
                 "crank speed" => "crank_speed_0",
                 other => other,
             };
-            format!("parameter {name} = {} is invalid: {}", e.value, e.reason)
+            format!(
+                "parameter {name} = {} is invalid: {} ({} in DESIGN.md)",
+                e.value, e.reason, e.name
+            )
         })?;
         Ok(parameters)
+    }
+
+    /// The mechanism at its initial state (top dead centre, journal centred).
+    fn integrator(&self) -> Result<MechanismIntegrator, String> {
+        MechanismIntegrator::new(self.mechanism()?, self.tolerances()?).map_err(|e| e.to_string())
     }
 
     fn tolerances(&self) -> Result<Tolerances, String> {
@@ -146,6 +160,7 @@ impl RawParameters {
         }
         Ok(Tolerances {
             rtol,
+            max_steps: MAX_INTERNAL_STEPS,
             ..Tolerances::default()
         })
     }
@@ -179,10 +194,13 @@ impl SliderCrank {
         })
     }
 
-    fn integrator(&self) -> Result<&MechanismIntegrator, String> {
-        self.integrator
-            .as_ref()
-            .ok_or_else(|| "the mechanism is not initialised yet".to_string())
+    /// The mechanism now; before exit of initialization, at its initial state for the
+    /// parameters as they are (outputs may be read in Initialization Mode).
+    fn integrator(&self) -> Result<Cow<'_, MechanismIntegrator>, String> {
+        match &self.integrator {
+            Some(integrator) => Ok(Cow::Borrowed(integrator)),
+            None => self.parameters.integrator().map(Cow::Owned),
+        }
     }
 
     fn state_output(&self, vr: ValueRef) -> Result<f64, String> {
@@ -219,7 +237,18 @@ impl CoSimModel for SliderCrank {
         if (FIRST_INPUT..E_X).contains(&vr) {
             return Ok(self.input(vr));
         }
-        self.state_output(vr)
+        let value = self.state_output(vr)?;
+        if !value.is_finite() {
+            // e.g. the energy of a mechanism with a rod of 1e308 m: never hand out Inf or NaN.
+            let name = VARIABLES
+                .iter()
+                .find(|v| v.vr == vr)
+                .map_or("?", |v| v.name);
+            return Err(format!(
+                "output {name} = {value} is not finite (parameters or state out of range)"
+            ));
+        }
+        Ok(value)
     }
 
     fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String> {
@@ -254,15 +283,36 @@ impl CoSimModel for SliderCrank {
     /// Validates every parameter and puts the mechanism at its initial state (top dead
     /// centre, journal centred).
     fn exit_initialization(&mut self) -> Result<(), String> {
-        let parameters = self.parameters.mechanism()?;
-        let tolerances = self.parameters.tolerances()?;
-        let integrator =
-            MechanismIntegrator::new(parameters, tolerances).map_err(|e| e.to_string())?;
-        self.integrator = Some(integrator);
+        self.integrator = Some(self.parameters.integrator()?);
         Ok(())
     }
 
+    /// A deserialized mechanism must be the one its parameters give, in a finite state.
+    fn validate_state(&self) -> Result<(), String> {
+        let Some(integrator) = &self.integrator else {
+            return Ok(());
+        };
+        if integrator.same_setup(&self.parameters.integrator()?) {
+            Ok(())
+        } else {
+            Err(
+                "the mechanism or its step control differs from the one its parameters \
+                 give, or its state is not finite"
+                    .into(),
+            )
+        }
+    }
+
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError> {
+        let longest_s = MAX_INTERNAL_STEPS as f64 * Tolerances::default().h_max_s;
+        if step_s > longest_s {
+            return Err(StepError::Discard(format!(
+                "communication step {step_s} s is longer than this FMU takes in one \
+                 fmi2DoStep ({longest_s} s: {MAX_INTERNAL_STEPS} internal steps of at most \
+                 {} s); use smaller steps",
+                Tolerances::default().h_max_s
+            )));
+        }
         let mut force = self.force_law().map_err(StepError::Discard)?;
         let integrator = self
             .integrator
