@@ -168,17 +168,27 @@ fn the_master_run_recovers_from_trial_steps_into_the_wall() {
         max_step_s: 1e-3,
     };
     let result = run(&case.cosimulation_setup(coupling), &mut |_| {}).unwrap();
-    // The trial steps that ended past the clearance: fmi2GetReal of the force refused them
-    // (fmi2Error), the master restored both FMU states and went on with a smaller step.
-    let collapses = host_log::records_of("bearing")
-        .into_iter()
-        .filter(|(level, _, text)| *level == log::Level::Error && text.contains("film collapse"))
-        .count();
-    assert!(collapses >= 1, "no trial step collapsed");
+    // The trial steps that ended past the clearance: the master saw |e| >= c, restored both
+    // FMU states and went on with a smaller step, without asking the bearing for a force it
+    // cannot have (so the bearing logged no error).
+    let collapses = result.stats.collapsed_trials;
+    assert!(
+        collapses >= 1,
+        "no trial step collapsed: {:?}",
+        result.stats
+    );
     assert!(
         result.stats.rejected_steps >= collapses,
         "{:?}",
         result.stats
+    );
+    let bearing_errors = host_log::records_of("bearing")
+        .into_iter()
+        .filter(|(level, _, _)| *level == log::Level::Error)
+        .count();
+    assert_eq!(
+        bearing_errors, 0,
+        "the bearing was asked about a collapsed film"
     );
     let last = result.samples.last().unwrap();
     assert!((last.q_rad - TAU).abs() < 1e-6, "{last:?}");

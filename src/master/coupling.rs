@@ -131,6 +131,9 @@ pub struct CouplingStats {
     /// (ΔF_n · ΔF_{n−1} < 0): a smooth solution reverses only at the extrema of F, a coupling
     /// beyond its stability limit at nearly every step while the film is thin.
     pub force_reversals: usize,
+    /// Trial steps (linearized) that ended with the journal past the clearance and were redone
+    /// smaller.
+    pub collapsed_trials: usize,
 }
 
 pub(super) struct Coupler<'a> {
@@ -253,31 +256,16 @@ impl<'a> Coupler<'a> {
             }
             t = if n + 1 == steps { end_s } else { t + h };
             kin = self.crank_outputs()?;
-            let next_film = match self.bearing_outputs(&kin) {
-                Ok(f) => f,
-                Err(e) => return Err(self.diagnose(e, t, &kin, ZOH_ADVICE)),
-            };
+            // No film past the clearance: say so here rather than have the bearing log an error.
+            if kin.e.norm() >= self.clearance_m {
+                return Err(self.collapse(t, &kin, ZOH_ADVICE));
+            }
+            let next_film = self.bearing_outputs(&kin)?;
             self.note_step(h, &film, &next_film);
             film = next_film;
             record(Self::point(t, &kin, &film));
         }
         Ok(())
-    }
-
-    /// A bearing failure with the journal at or past the clearance (eps >= 1) is a film
-    /// collapse; any other failure stays as it is.
-    fn diagnose(
-        &self,
-        error: MasterError,
-        t_s: f64,
-        kin: &CrankOutputs,
-        advice: &'static str,
-    ) -> MasterError {
-        if kin.e.norm() >= self.clearance_m {
-            self.collapse(t_s, kin, advice)
-        } else {
-            error
-        }
     }
 
     fn note_step(&mut self, h: f64, previous: &BearingOutputs, next: &BearingOutputs) {
@@ -329,22 +317,19 @@ impl<'a> Coupler<'a> {
             let outcome = self.crank.do_step(t, h)?;
             let trial = if outcome == StepOutcome::Completed {
                 let next_kin = self.crank_outputs()?;
-                match self.bearing_outputs(&next_kin) {
-                    Ok(f) => Some((next_kin, f)),
-                    // The trial step ran the journal into the wall: a smaller step may not.
-                    Err(_) if next_kin.e.norm() >= self.clearance_m => None,
-                    Err(e) => return Err(e),
+                // The trial step ran the journal into the wall (no film to ask the bearing
+                // about): a smaller step may not.
+                if next_kin.e.norm() >= self.clearance_m {
+                    self.stats.collapsed_trials += 1;
+                    None
+                } else {
+                    Some((next_kin, self.bearing_outputs(&next_kin)?))
                 }
             } else {
                 None
             };
             let Some((next_kin, next_film)) = trial else {
-                // Discarded step or a film that collapsed within it: retry smaller.
-                self.reject(&kin)?;
-                h *= 0.25;
-                if h < min_step_s {
-                    return Err(self.collapse(t, &kin, LINEARIZED_ADVICE));
-                }
+                h = self.retry_smaller(&kin, t, h, min_step_s)?;
                 continue;
             };
             let predicted = film.force
@@ -361,7 +346,9 @@ impl<'a> Coupler<'a> {
                 continue;
             }
             if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
-                return Err(self.collapse(t, &kin, LINEARIZED_ADVICE));
+                // fmi2Discard is the standard's request to redo the step: like a rejection.
+                h = self.retry_smaller(&kin, t, h, min_step_s)?;
+                continue;
             }
             self.note_step(h, &film, &next_film);
             t = if end_s - (t + h) < 1e-12 * end_s {
@@ -389,6 +376,23 @@ impl<'a> Coupler<'a> {
         let (force, omega) = (self.wiring.bearing_force.clone(), self.wiring.bearing_omega);
         self.bearing.directional_derivative(&force, omega, &mut d)?;
         Ok(Some(Vector2::new(d[0], d[1])))
+    }
+
+    /// Undoes a discarded or collapsed trial step; the step to try next, or a film collapse
+    /// when it would fall below `min_step_s`.
+    fn retry_smaller(
+        &mut self,
+        kin: &CrankOutputs,
+        t_s: f64,
+        h_s: f64,
+        min_step_s: f64,
+    ) -> Result<f64, MasterError> {
+        self.reject(kin)?;
+        let h = 0.25 * h_s;
+        if h < min_step_s {
+            return Err(self.collapse(t_s, kin, LINEARIZED_ADVICE));
+        }
+        Ok(h)
     }
 
     fn reject(&mut self, kin: &CrankOutputs) -> Result<(), MasterError> {
