@@ -43,17 +43,21 @@ impl Instance {
         if let Err(status) = self.require(func, READABLE) {
             return status;
         }
-        let mut variables = Vec::with_capacity(vrs.len());
+        // Every reference is checked before the model prepares for them (no allocation on
+        // this per-step path: the lookups are repeated below, a binary search each).
         for &vr in vrs {
-            match self.check_access(func, access, vr, false) {
-                Ok(variable) => variables.push(variable),
-                Err(status) => return status,
+            if let Err(status) = self.check_access(func, access, vr, false) {
+                return status;
             }
         }
         if let Err(status) = self.call_model(func, |m| m.prepare_get(access, vrs)) {
             return status;
         }
-        for ((&vr, slot), variable) in vrs.iter().zip(out.iter_mut()).zip(variables) {
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let variable = match self.check_access(func, access, vr, false) {
+                Ok(variable) => variable,
+                Err(status) => return status,
+            };
             match self.call_model(func, |m| get(m, vr)) {
                 Ok(Ok(value)) => *slot = value,
                 Ok(Err(message)) => {

@@ -143,7 +143,6 @@ impl Case {
             GravityDirection::MinusY => crank_fmu::GRAVITY_MINUS_Y,
             GravityDirection::Off => crank_fmu::GRAVITY_OFF,
         };
-        let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
         let crank = vec![
             real("crank_length", m.crank_length_m),
             real("rod_length", m.rod_length_m),

@@ -6,9 +6,7 @@ use super::kinematics::{force_scale, Frame};
 use super::linearize::GenericForce;
 use super::outputs::{positive_zone, Zone};
 use super::Scalar;
-use crate::physics::{
-    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics, Quadrature,
-};
+use crate::physics::{BearingGeometry, FilmError, Quadrature};
 use serde::{Deserialize, Serialize};
 
 /// Positive-pressure-zone short bearing. θ1/θ2 bound the positive zone; steady rotation
@@ -74,23 +72,6 @@ impl GenericForce for Dynamic {
         };
         let (f_r, f_t) = j.forces(force_scale(&self.geometry), frame.a, frame.b);
         frame.cartesian(f_r, f_t)
-    }
-}
-
-impl FilmModel for Dynamic {
-    fn geometry(&self) -> &BearingGeometry {
-        &self.geometry
-    }
-
-    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
-        super::evaluate(self, kinematics)
-    }
-
-    fn evaluate_linearized(
-        &mut self,
-        kinematics: &Kinematics,
-    ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        super::evaluate_linearized(self, kinematics)
     }
 }
 

@@ -6,9 +6,7 @@ use super::kinematics::{force_scale, sqrt_one_minus_sq, Frame};
 use super::linearize::GenericForce;
 use super::outputs::{gumbel_zone, Zone};
 use super::Scalar;
-use crate::physics::{
-    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics,
-};
+use crate::physics::{BearingGeometry, FilmError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -50,23 +48,6 @@ impl GenericForce for Gumbel {
         let (f_r, f_t) =
             fixed_half_integrals(frame.eps).forces(force_scale(&self.geometry), frame.a, frame.b);
         frame.cartesian(f_r, f_t)
-    }
-}
-
-impl FilmModel for Gumbel {
-    fn geometry(&self) -> &BearingGeometry {
-        &self.geometry
-    }
-
-    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
-        super::evaluate(self, kinematics)
-    }
-
-    fn evaluate_linearized(
-        &mut self,
-        kinematics: &Kinematics,
-    ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        super::evaluate_linearized(self, kinematics)
     }
 }
 

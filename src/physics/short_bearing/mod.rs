@@ -32,7 +32,9 @@ use num_dual::DualNum;
 pub(crate) trait Scalar: DualNum<Primitive = f64> + Copy {}
 impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
 
-use crate::physics::{BearingGeometry, FilmCoefficients, FilmError, FilmOutput, Kinematics};
+use crate::physics::{
+    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics,
+};
 use kinematics::Frame;
 use linearize::{coefficients, GenericForce};
 use outputs::{assemble, Zone};
@@ -42,6 +44,24 @@ use outputs::{assemble, Zone};
 pub(crate) trait ShortBearing: GenericForce {
     fn geometry(&self) -> &BearingGeometry;
     fn zone(&self, frame: &Frame<f64>) -> Zone;
+}
+
+/// Every short-bearing model is a film model through the shared evaluation below.
+impl<M: ShortBearing> FilmModel for M {
+    fn geometry(&self) -> &BearingGeometry {
+        ShortBearing::geometry(self)
+    }
+
+    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
+        evaluate(self, kinematics)
+    }
+
+    fn evaluate_linearized(
+        &mut self,
+        kinematics: &Kinematics,
+    ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
+        evaluate_linearized(self, kinematics)
+    }
 }
 
 /// `FilmModel::evaluate` of every short-bearing model.

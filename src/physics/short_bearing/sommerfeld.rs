@@ -5,9 +5,7 @@ use super::kinematics::{force_scale, Frame};
 use super::linearize::GenericForce;
 use super::outputs::{positive_zone, Zone};
 use super::Scalar;
-use crate::physics::{
-    BearingGeometry, FilmCoefficients, FilmError, FilmModel, FilmOutput, Kinematics,
-};
+use crate::physics::{BearingGeometry, FilmError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -55,23 +53,6 @@ impl GenericForce for Sommerfeld {
             -((m + exx) * vv[0] + exy * vv[1]) * k,
             -(exy * vv[0] + (m - exx) * vv[1]) * k,
         ]
-    }
-}
-
-impl FilmModel for Sommerfeld {
-    fn geometry(&self) -> &BearingGeometry {
-        &self.geometry
-    }
-
-    fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
-        super::evaluate(self, kinematics)
-    }
-
-    fn evaluate_linearized(
-        &mut self,
-        kinematics: &Kinematics,
-    ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
-        super::evaluate_linearized(self, kinematics)
     }
 }
 
