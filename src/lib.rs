@@ -11,7 +11,5 @@
 
 pub mod fmi2;
 pub mod fmus;
-pub mod master;
 pub mod mechanism;
 pub mod physics;
-pub mod study;

@@ -5,8 +5,8 @@
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use lubejoint::master::{Coupling, MasterError};
-use lubejoint::study::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
+use lubejoint_cosim::master::{Coupling, MasterError};
+use lubejoint_cosim::study::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 
 fn fmus_present() -> bool {
     let present = Path::new("fmu-build/JournalBearing.fmu").is_file()

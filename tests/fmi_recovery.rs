@@ -16,8 +16,8 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiStatus;
-use lubejoint::master::{run, Coupling, Slave, StepOutcome};
-use lubejoint::study::{Case, ModelChoice};
+use lubejoint_cosim::master::{run, Coupling, Slave, StepOutcome};
+use lubejoint_cosim::study::{Case, ModelChoice};
 
 const KINEMATICS: [&str; 5] = ["e_x", "e_y", "v_x", "v_y", "omega"];
 const LINEARIZATION: [&str; 10] = [

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use lubejoint::master::{MasterError, Slave, StepOutcome};
+use lubejoint_cosim::master::{MasterError, Slave, StepOutcome};
 
 const FMU: &str = "fmu-build/SliderCrank.fmu";
 

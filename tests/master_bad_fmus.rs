@@ -9,7 +9,7 @@ mod common;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
-use lubejoint::master::{run, CoSimulationSetup, Coupling, MasterError, Slave};
+use lubejoint_cosim::master::{run, CoSimulationSetup, Coupling, MasterError, Slave};
 use tempfile::TempDir;
 
 const IDENTIFIERS: [&str; 2] = ["JournalBearing", "SliderCrank"];

@@ -47,7 +47,7 @@ fn run_pytest() -> Result<(Counts, Result)> {
     // The harness compares with the Rust master's CLI (cheap when already built).
     run(cargo()
         .current_dir(root())
-        .args(["build", "--release", "--bin", "cosim"]))?;
+        .args(["build", "--release", "-p", "lubejoint-cosim", "--bin", "cosim"]))?;
     let mut child = Command::new(venv.join("bin/python"))
         .current_dir(root())
         .args(["-m", "pytest", "tests/fmpy", "-p", "no:cacheprovider"])

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use super::fidelity::{self, FidelityRow};
 use super::{errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 use crate::master::{CommunicationPoint, Coupling, MasterError};
-use crate::physics::BearingGeometry;
+use lubejoint::physics::BearingGeometry;
 
 /// What to run.
 #[derive(Debug, Clone)]

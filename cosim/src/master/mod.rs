@@ -73,8 +73,10 @@ pub struct CommunicationPoint {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Parameter {
     Real(f64),
-    /// Integer or enumeration.
+    /// Integer, or an enumeration by its value.
     Integer(i32),
+    /// An enumeration by the name of its item, looked up in the FMU's modelDescription.xml.
+    Enumeration(String),
 }
 
 /// Everything a coupled run needs.
@@ -104,6 +106,7 @@ fn apply(slave: &mut Slave, parameters: &[(String, Parameter)]) -> Result<(), Ma
         match *value {
             Parameter::Real(v) => slave.set_real_by_name(name, v)?,
             Parameter::Integer(v) => slave.set_integer_by_name(name, v)?,
+            Parameter::Enumeration(ref item) => slave.set_enumeration_by_name(name, item)?,
         }
     }
     Ok(())

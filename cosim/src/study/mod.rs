@@ -36,8 +36,8 @@ pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult
 
 mod monolithic {
     use super::*;
-    use crate::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
-    use crate::physics::{BearingGeometry, Film};
+    use lubejoint::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
+    use lubejoint::physics::{BearingGeometry, Film};
     use nalgebra::Vector2;
 
     /// The same case as one ODE with the film model inside (no FMI): the coupling reference.

@@ -33,6 +33,8 @@ pub struct Slave {
     path: PathBuf,
     real_refs: HashMap<String, u32>,
     integer_refs: HashMap<String, u32>,
+    /// For each Enumeration variable, its items' names and values (from its declaredType).
+    enumeration_items: HashMap<String, Vec<(String, i32)>>,
     saved: Option<FmuState>,
 }
 
@@ -84,6 +86,8 @@ impl Slave {
                 _ => {}
             }
         }
+        let enumeration_items = enumeration_items(&import.archive_path().join("modelDescription.xml"))
+            .map_err(fail)?;
         let instance = import
             .instantiate_cs(instance_name, false, true)
             .map_err(|e| match e {
@@ -102,6 +106,7 @@ impl Slave {
             path: path.to_path_buf(),
             real_refs,
             integer_refs,
+            enumeration_items,
             saved: None,
         })
     }
@@ -152,6 +157,23 @@ impl Slave {
     }
 
     /// Sets an Integer or Enumeration parameter by name.
+    /// Sets an Enumeration variable to the item called `item` in its declared type.
+    pub fn set_enumeration_by_name(&mut self, name: &str, item: &str) -> Result<(), MasterError> {
+        let items = self
+            .enumeration_items
+            .get(name)
+            .ok_or_else(|| self.unknown(name))?;
+        let Some(&(_, value)) = items.iter().find(|(item_name, _)| item_name == item) else {
+            let known: Vec<&str> = items.iter().map(|(n, _)| n.as_str()).collect();
+            return Err(MasterError::Protocol(format!(
+                "{}: enumeration '{name}' has no item '{item}' (its items: {})",
+                self.path.display(),
+                known.join(", ")
+            )));
+        };
+        self.set_integer_by_name(name, value)
+    }
+
     pub fn set_integer_by_name(&mut self, name: &str, value: i32) -> Result<(), MasterError> {
         let vr = *self
             .integer_refs
@@ -251,6 +273,48 @@ impl Slave {
 }
 
 /// What went wrong opening an FMU archive, in words that point at the file.
+/// The items of every Enumeration variable's declared type, read from modelDescription.xml
+/// (the `fmi` schema keeps neither the declaredType nor the items). An item's value is its
+/// `value` attribute, or its 1-based position when that is absent (FMI 2.0 section 2.2.3).
+fn enumeration_items(path: &Path) -> Result<HashMap<String, Vec<(String, i32)>>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let document = roxmltree::Document::parse(&text)
+        .map_err(|e| format!("modelDescription.xml is not well-formed XML: {e}"))?;
+    let element = |node: &roxmltree::Node, name: &str| node.is_element() && node.has_tag_name(name);
+    let mut types: HashMap<&str, Vec<(String, i32)>> = HashMap::new();
+    for simple_type in document.descendants().filter(|n| element(n, "SimpleType")) {
+        let Some(enumeration) = simple_type.children().find(|n| element(n, "Enumeration")) else {
+            continue;
+        };
+        let mut items = Vec::new();
+        for (position, item) in enumeration.children().filter(|n| element(n, "Item")).enumerate() {
+            let value = match item.attribute("value") {
+                Some(v) => v.parse().map_err(|_| format!("enumeration item value '{v}'"))?,
+                None => position as i32 + 1,
+            };
+            items.push((item.attribute("name").unwrap_or_default().to_string(), value));
+        }
+        types.insert(simple_type.attribute("name").unwrap_or_default(), items);
+    }
+    let mut variables = HashMap::new();
+    for variable in document.descendants().filter(|n| element(n, "ScalarVariable")) {
+        let Some(declared) = variable
+            .children()
+            .find(|n| element(n, "Enumeration"))
+            .and_then(|e| e.attribute("declaredType"))
+        else {
+            continue;
+        };
+        let items = types.get(declared).ok_or_else(|| {
+            format!("enumeration type '{declared}' is used but not declared in modelDescription.xml")
+        })?;
+        let name = variable.attribute("name").unwrap_or_default().to_string();
+        variables.insert(name, items.clone());
+    }
+    Ok(variables)
+}
+
 fn import_error(error: fmi::Error) -> String {
     match error {
         fmi::Error::Zip(e) => {

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use crate::master::{self, CoSimulationSetup, Coupling, Parameter};
-use crate::mechanism::{CrankDrive, GravityDirection, Parameters};
-use crate::physics::{Cavitation, FilmSpec, FiniteOptions, Quadrature};
+use lubejoint::mechanism::{CrankDrive, GravityDirection, Parameters};
+use lubejoint::physics::{Cavitation, FilmSpec, FiniteOptions, Quadrature};
 
 /// Which film model, as the CLI and the FMU's `model` enumeration name them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -97,51 +97,48 @@ impl Case {
 
     /// The master's setup: FMU paths and parameters set by name (DESIGN.md section 4).
     pub fn cosimulation_setup(&self, coupling: Coupling) -> CoSimulationSetup {
-        let geometry = crate::physics::BearingGeometry::paper(self.length_to_diameter);
-        // Enumeration values are the FMUs' own (their variable tables are the contract).
-        use crate::fmus::journal_bearing::variables as bearing_fmu;
-        use crate::fmus::slider_crank::variables as crank_fmu;
+        let geometry = lubejoint::physics::BearingGeometry::paper(self.length_to_diameter);
+        // Enumerations are set by item name: the FMUs' modelDescription.xml gives their values.
         let (quadrature, points) = match self.quadrature {
-            Quadrature::Exact => (bearing_fmu::QUADRATURE_EXACT, 100),
-            Quadrature::Rectangle { points } => (bearing_fmu::QUADRATURE_RECTANGLE, points as i32),
+            Quadrature::Exact => ("exact", 100),
+            Quadrature::Rectangle { points } => ("rectangle", points as i32),
         };
         let cavitation = match self.finite.cavitation {
-            Cavitation::Reynolds => bearing_fmu::CAVITATION_REYNOLDS,
-            Cavitation::Clip => bearing_fmu::CAVITATION_CLIP,
+            Cavitation::Reynolds => "reynolds",
+            Cavitation::Clip => "clip",
         };
         let model = match self.model {
-            ModelChoice::Sommerfeld => bearing_fmu::MODEL_SOMMERFELD,
-            ModelChoice::Gumbel => bearing_fmu::MODEL_GUMBEL,
-            ModelChoice::Dynamic => bearing_fmu::MODEL_DYNAMIC,
-            ModelChoice::Finite => bearing_fmu::MODEL_FINITE,
+            ModelChoice::Sommerfeld => "sommerfeld",
+            ModelChoice::Gumbel => "gumbel",
+            ModelChoice::Dynamic => "dynamic",
+            ModelChoice::Finite => "finite",
         };
         let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
         let integer = |name: &str, value: i32| (name.to_string(), Parameter::Integer(value));
+        let item = |name: &str, item: &str| (name.to_string(), Parameter::Enumeration(item.into()));
         let bearing = vec![
             real("D", geometry.diameter_m),
             real("L", geometry.length_m),
             real("c", geometry.clearance_m),
             real("mu", geometry.viscosity_pa_s),
-            integer("model", model),
-            integer("quadrature", quadrature),
+            item("model", model),
+            item("quadrature", quadrature),
             integer("quadrature_points", points),
             integer("n_theta", self.finite.n_theta as i32),
             integer("n_z", self.finite.n_z as i32),
-            integer("cavitation", cavitation),
+            item("cavitation", cavitation),
         ];
         let m = &self.mechanism;
         let (drive, speed) = match m.drive {
             CrankDrive::Free {
                 initial_speed_rad_s,
-            } => (crank_fmu::DRIVE_FREE, initial_speed_rad_s),
-            CrankDrive::ConstantSpeed { speed_rad_s } => {
-                (crank_fmu::DRIVE_CONSTANT_SPEED, speed_rad_s)
-            }
+            } => ("free", initial_speed_rad_s),
+            CrankDrive::ConstantSpeed { speed_rad_s } => ("constant_speed", speed_rad_s),
         };
         let gravity = match m.gravity_direction {
-            GravityDirection::AlongX => crank_fmu::GRAVITY_ALONG_X,
-            GravityDirection::MinusY => crank_fmu::GRAVITY_MINUS_Y,
-            GravityDirection::Off => crank_fmu::GRAVITY_OFF,
+            GravityDirection::AlongX => "along_x",
+            GravityDirection::MinusY => "minus_y",
+            GravityDirection::Off => "off",
         };
         let crank = vec![
             real("crank_length", m.crank_length_m),
@@ -153,8 +150,8 @@ impl Case {
             real("rod_mass", m.rod_mass_kg),
             real("slider_mass", m.slider_mass_kg),
             real("g", m.gravity_m_s2),
-            integer("gravity_direction", gravity),
-            integer("drive", drive),
+            item("gravity_direction", gravity),
+            item("drive", drive),
             real("crank_speed_0", speed),
             real("tolerance", self.integrator_rtol),
         ];

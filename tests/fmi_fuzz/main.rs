@@ -28,6 +28,7 @@
 //! LUBEJOINT_FUZZ_CASES=300000 cargo test --release --test fmi_fuzz -- --nocapture
 //! ```
 
+#[path = "../common/mod.rs"]
 mod common;
 
 use common::raw::{callbacks, status_name, RawFmu, Records};

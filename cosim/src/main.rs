@@ -6,10 +6,10 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use lubejoint::master::{write_csv, Coupling};
+use lubejoint_cosim::master::{write_csv, Coupling};
 use lubejoint::mechanism::{CrankDrive, GravityDirection};
 use lubejoint::physics::{Cavitation, Quadrature};
-use lubejoint::study::{self, Case, CaseCoupling, ModelChoice};
+use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
 
 #[derive(Parser)]
 #[command(
