@@ -38,7 +38,7 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
-    <SimpleType name="FilmModel" description="Film-force model (DESIGN.md section 2)">
+    <SimpleType name="FilmModel" description="Film-force model: three short-bearing closed forms or the finite-volume Reynolds solution (see the documentation)">
       <Enumeration>
         <Item name="sommerfeld" value="1" description="Short bearing, full film"/>
         <Item name="gumbel" value="2" description="Short bearing, half film fixed opposite the minimum film"/>

@@ -6,7 +6,7 @@
 //! * [`mechanism`]: the slider–crank with a lubricated piston-pin joint, its stiff integrator and
 //!   the monolithic simulation used as the co-simulation reference.
 //!
-//! Conventions (frames, signs, units) are those of `shared/DESIGN.md` section 1: SI units
+//! Conventions (frames, signs, units) are those of docs/theory.md section 1: SI units
 //! everywhere, force = force of the film on the journal, `K = -dF/de`, `C = -dF/dv`.
 
 pub mod fmi2;

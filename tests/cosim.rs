@@ -1,5 +1,5 @@
 //! The master end to end through the real FMUs: the linearised co-simulation against the
-//! monolithic run of the same models (one ODE, no FMI), the reference of DESIGN.md section 6.
+//! monolithic run of the same models (one ODE, no FMI), the reference of docs/theory.md section 4.
 //! Needs fmu-build/*.fmu (`cargo xtask test` builds them first).
 
 use std::f64::consts::TAU;

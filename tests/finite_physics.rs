@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 /// Short-bearing positive-part (Gümbel-type) force, computed independently of the model by
 /// adaptive double-exponential quadrature of F = −∫∫ max(0, p_short) n R dθ dz with
-/// p_short = G(θ)(z² − L²/4)/(2h³), G = 6μω ∂θh + 12μ ∂t h (DESIGN.md section 2).
+/// p_short = G(θ)(z² − L²/4)/(2h³), G = 6μω ∂θh + 12μ ∂t h (docs/theory.md section 2).
 fn short_bearing_positive_force(g: &BearingGeometry, k: &Kinematics) -> Vector2<f64> {
     let (ex, ey) = (k.eccentricity_m.x, k.eccentricity_m.y);
     let (vx, vy) = (k.velocity_m_s.x, k.velocity_m_s.y);

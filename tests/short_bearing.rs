@@ -1,5 +1,5 @@
 //! Short-bearing models (Sommerfeld, Gümbel, Dynamic) against independent references:
-//! numerical integration of the short-bearing pressure written directly from DESIGN.md's
+//! numerical integration of the short-bearing pressure written directly from docs/theory.md's
 //! Cartesian G(θ) (quadrature crate, double-exponential), Ocvirk's published load formula,
 //! central finite differences of the force (for K and C), and input validation.
 
@@ -26,7 +26,7 @@ fn state(eps: f64, phi: f64, eps_dot: f64, phi_dot: f64, omega: f64) -> Kinemati
     Kinematics::new(e, v, omega)
 }
 
-/// Reference pressure terms straight from DESIGN.md section 2 (Cartesian, no line of centres).
+/// Reference pressure terms straight from docs/theory.md section 2 (Cartesian, no line of centres).
 struct Reference {
     g: BearingGeometry,
     k: Kinematics,
@@ -141,7 +141,7 @@ const CASES: [(f64, f64, f64, f64, f64); 9] = [
 
 #[test]
 fn sommerfeld_matches_quadrature_over_full_circle() {
-    // Reference: −∫∫ p n R dθ dz over θ ∈ [0, 2π], p from DESIGN's Cartesian G(θ).
+    // Reference: −∫∫ p n R dθ dz over θ ∈ [0, 2π], p from the theory's Cartesian G(θ).
     for &(eps, phi, ed, pd, w) in &CASES {
         let k = state(eps, phi, ed, pd, w);
         let reference = Reference { g: geometry(), k }.force(0.0, TAU, false);
@@ -281,7 +281,7 @@ fn gumbel_reproduces_ocvirk_load_and_attitude() {
 
 #[test]
 fn p_max_and_zone_match_direct_scan() {
-    // Reference: p(θ, 0) from DESIGN's G(θ) scanned on 400 001 points over the positive zone
+    // Reference: p(θ, 0) from the theory's G(θ) scanned on 400 001 points over the positive zone
     // (θ where G < 0), max over the scan; θ1/θ2 = the zeros of G. The extra cases separate
     // the journal at ε > 1/2, where the thick-film pressure has two nearly equal peaks.
     let extra = [

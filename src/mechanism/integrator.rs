@@ -177,7 +177,7 @@ pub struct MechanismIntegrator {
 }
 
 impl MechanismIntegrator {
-    /// Starts at t = 0 from DESIGN.md's initial state (top dead centre, journal centred).
+    /// Starts at t = 0 from docs/theory.md's initial state (top dead centre, journal centred).
     pub fn new(params: Parameters, tolerances: Tolerances) -> Result<Self, SimulationError> {
         tolerances.validate()?;
         let model = SliderCrank::new(params)?;

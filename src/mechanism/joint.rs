@@ -1,7 +1,7 @@
 //! What the mechanism needs from the lubricated joint: a force law F(e, v, omega).
 //!
 //! Besides every [`FilmModel`], two stand-ins used in co-simulation: [`LinearizedForce`]
-//! (the film linearised about the start of a communication step, DESIGN.md section 6) and
+//! (the film linearised about the start of a communication step, docs/theory.md section 4) and
 //! [`HeldForce`] (zero-order hold, the plain Gauss–Seidel coupling).
 
 use crate::physics::{FilmCoefficients, FilmError, FilmModel, Kinematics};
@@ -9,7 +9,7 @@ use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
 /// Force of the joint on the journal (the rod end P), from the journal motion relative to
-/// the bearing (the slider), DESIGN.md section 1 conventions.
+/// the bearing (the slider), docs/theory.md section 1 conventions.
 pub trait JointForce {
     /// F [N] at `kinematics`.
     fn force(&mut self, kinematics: &Kinematics) -> Result<Vector2<f64>, FilmError>;

@@ -1,4 +1,4 @@
-//! The slider–crank mechanism with a lubricated piston-pin joint (DESIGN.md section 3).
+//! The slider–crank mechanism with a lubricated piston-pin joint (docs/theory.md section 3).
 //!
 //! * [`Parameters`]: the paper's mechanism, gravity and crank drive options.
 //! * [`JointForce`]: the joint's force law — any [`crate::physics::FilmModel`],

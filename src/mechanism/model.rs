@@ -1,4 +1,4 @@
-//! Slider–crank equations of motion in the integration states (DESIGN.md section 3).
+//! Slider–crank equations of motion in the integration states (docs/theory.md section 3).
 //!
 //! States y = (q, q̇, e_x, e_y, v_x, v_y): the film's e and v are states so that the
 //! tolerances act on them directly (e is ~1e-6 of the positions it is the difference of).

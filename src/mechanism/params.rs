@@ -1,4 +1,4 @@
-//! Slider–crank parameters (DESIGN.md section 3, paper Tables 1–2).
+//! Slider–crank parameters (docs/theory.md section 3, paper Tables 1–2).
 
 use serde::{Deserialize, Serialize};
 
@@ -70,7 +70,7 @@ pub struct Parameters {
 }
 
 impl Default for Parameters {
-    /// The paper's mechanism (Table 1) with the DESIGN.md defaults: free crank at 250 rad/s,
+    /// The paper's mechanism (Table 1) with the docs/theory.md defaults: free crank at 250 rad/s,
     /// g = 9.81 m/s² along +X.
     fn default() -> Self {
         Self {

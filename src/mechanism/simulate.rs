@@ -193,7 +193,7 @@ fn crossing_time(segment: &Segment<STATES, QUADRATURES>, target: f64) -> f64 {
     t
 }
 
-/// Runs the slider–crank with `film` in the piston-pin joint from DESIGN.md's initial state.
+/// Runs the slider–crank with `film` in the piston-pin joint from docs/theory.md's initial state.
 pub fn simulate<M: FilmModel>(
     film: &mut M,
     params: &Parameters,

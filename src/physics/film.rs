@@ -3,7 +3,7 @@
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
-/// Bearing geometry and lubricant (DESIGN.md section 1).
+/// Bearing geometry and lubricant (docs/theory.md section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BearingGeometry {
     /// Journal diameter D [m].
@@ -60,7 +60,7 @@ impl BearingGeometry {
     }
 }
 
-/// Journal motion relative to the bearing, in the bearing frame (DESIGN.md section 1).
+/// Journal motion relative to the bearing, in the bearing frame (docs/theory.md section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Kinematics {
     /// e = journal centre − bearing centre [m].
@@ -129,7 +129,7 @@ pub struct FilmOutput {
 }
 
 /// Linearisation of the force about the evaluated point, at fixed omega
-/// (rotordynamics convention, DESIGN.md section 1).
+/// (rotordynamics convention, docs/theory.md section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FilmCoefficients {
     /// K_ij = −∂F_i/∂e_j [N/m].

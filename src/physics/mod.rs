@@ -1,4 +1,4 @@
-//! Film-force models of a hydrodynamic journal bearing (DESIGN.md section 2).
+//! Film-force models of a hydrodynamic journal bearing (docs/theory.md section 2).
 //!
 //! Every model implements [`FilmModel`]; [`FilmSpec`] names one with its options and
 //! [`Film::new`] builds it. The core is plain Rust: no FFI, no global state.

@@ -1,5 +1,5 @@
 """A co-simulation master in Python over fmpy's FMU2Slave: fixed-step Gauss-Seidel with the
-film force held over each step (zero-order hold), the plain scheme of DESIGN.md section 6.
+film force held over each step (zero-order hold), the plain scheme of docs/theory.md section 4.
 
 It couples the FMUs by variable name exactly as the Rust master does (src/master/coupling.rs):
 at a communication point t the crank's e, v, omega go to the bearing, whose F goes to the
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
-# The paper's case (DESIGN.md sections 2-3; the paper's Tables 1-2): Dynamic model, L/D = 0.5,
+# The paper's case (docs/theory.md sections 2-3; the paper's Tables 1-2): Dynamic model, L/D = 0.5,
 # free crank from 250 rad/s, gravity along +X, mechanism integrator tolerance 1e-8.
 PAPER_BEARING = dict(D=0.020, L=0.5 * 0.020, c=20e-6, mu=0.0117, model="dynamic",
                      quadrature="exact")

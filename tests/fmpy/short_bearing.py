@@ -1,4 +1,4 @@
-"""An independent Python reference for the short-bearing film force (DESIGN.md section 2).
+"""An independent Python reference for the short-bearing film force (docs/theory.md section 2).
 
 Written from the formulas, not from the Rust code: the short-bearing pressure
 
@@ -170,7 +170,7 @@ def line_of_centres(bearing, e, v):
 
 
 def closed_form_force(model, bearing, e, v, omega):
-    """The paper's Eqs. 8-9 (Sommerfeld) and 10-11 (Guembel) as in DESIGN.md section 2,
+    """The paper's Eqs. 8-9 (Sommerfeld) and 10-11 (Guembel) as in docs/theory.md section 2,
     rotated from the line-of-centres basis e_r = (cos phi, sin phi), e_t = (-sin phi, cos phi)
     to X-Y. Needs e != 0."""
     eps, eps_dot, phi, phi_dot = line_of_centres(bearing, e, v)

@@ -17,7 +17,7 @@ import pytest
 import master
 
 # The communication step of the Python master's zero-order-hold Gauss-Seidel. Held-force
-# coupling is explicit in the squeeze-film damping (DESIGN.md section 6). Tried, against the
+# coupling is explicit in the squeeze-film damping (docs/theory.md section 4). Tried, against the
 # Rust master's linearised coupling (5th revolution, rel RMS in e): 1e-6 s: 11 %, 5e-7: 7.2 %,
 # 3e-7: 4.2 %, 2e-7: 2.3 %, 1.75e-7: 1.8 %, 1.5e-7: 1.4 %, 1.25e-7: 0.74 %, 1e-7: 0.19 %
 # (large steps stay bounded but the journal never comes as close to the wall: max eps 0.86 at

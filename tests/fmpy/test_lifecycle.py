@@ -1,7 +1,7 @@
 """The FMU life cycle from Python the way importing tools drive it (fmpy's FMU2Slave with a
 logger callback): instantiate -> setup -> init -> steps -> terminate -> reset -> init again ->
 free; FMU state get/set/serialize; several instances per process; and the error paths with
-their documented statuses and log messages (the FMUs' documentation/index.html, DESIGN.md
+their documented statuses and log messages (the FMUs' documentation/index.html, docs/theory.md
 section 4)."""
 
 import math

@@ -1,5 +1,5 @@
 """Both FMUs through fmpy's validator and model-description reader, against the contract of
-DESIGN.md section 4 (variables, causality, units) with the start values of sections 2-3 (the
+docs/fmus.md (variables, causality, units) with the start values of sections 2-3 (the
 paper's Tables 1-2; L/D = 0.5)."""
 
 import zipfile

@@ -1,5 +1,5 @@
 """JournalBearing.fmu alone, driven by fmpy.simulate_fmu with input signals, against the
-independent Python reference of short_bearing.py (the short-bearing pressure of DESIGN.md
+independent Python reference of short_bearing.py (the short-bearing pressure of docs/theory.md
 section 2 integrated numerically over each model's film zone).
 
 Tolerances. The reference is converged to rounding level (its quadrature matches the paper's
@@ -97,7 +97,7 @@ def reference(table, function, model):
 
 def test_reference_matches_the_papers_closed_forms():
     """The reference's quadrature against Eqs. 8-11 (the Sommerfeld and Guembel closed forms
-    of DESIGN.md section 2), at 300 random points: validates the reference itself."""
+    of docs/theory.md section 2), at 300 random points: validates the reference itself."""
     rng = np.random.default_rng(8)
     worst = {}
     for model in ("sommerfeld", "gumbel"):
@@ -114,7 +114,7 @@ def test_reference_matches_the_papers_closed_forms():
 
 
 def test_dynamic_zone_is_guembels_in_steady_rotation():
-    """DESIGN.md: steady rotation (eps_dot = phi_dot = 0) gives psi1 = 0, i.e. Guembel."""
+    """docs/theory.md: steady rotation (eps_dot = phi_dot = 0) gives psi1 = 0, i.e. Guembel."""
     for phi in np.linspace(-3.0, 3.0, 7):
         e = 0.7 * BEARING.c * np.array([math.cos(phi), math.sin(phi)])
         for omega in (250.0, 80.0):
@@ -179,7 +179,7 @@ def test_film_zone_angles(bearing, table, model):
 
 
 def test_stiffness_and_damping_are_the_force_derivatives(simulated):
-    """K = -dF/de, C = -dF/dv (DESIGN.md section 1) against central differences of the
+    """K = -dF/de, C = -dF/dv (docs/theory.md section 1) against central differences of the
     reference, away from e = 0 (where the Guembel line of centres is not differentiable)."""
     model, result, source = simulated
     checked = 0

@@ -1,5 +1,5 @@
 //! The two coupling algorithms between the JournalBearing (algebraic: F from e, v, omega) and
-//! the SliderCrank (all the states) slaves (DESIGN.md section 6).
+//! the SliderCrank (all the states) slaves (docs/theory.md section 4).
 
 use nalgebra::{Matrix2, Vector2};
 
@@ -36,7 +36,7 @@ impl Coupling {
     }
 }
 
-/// Names of the exchanged variables (the contract of DESIGN.md section 4).
+/// Names of the exchanged variables (the contract of docs/fmus.md).
 const KINEMATICS: [&str; 5] = ["e_x", "e_y", "v_x", "v_y", "omega"];
 const CRANK_EXTRA: [&str; 2] = ["q", "q_dot"];
 const FORCE: [&str; 2] = ["F_x", "F_y"];

@@ -1,5 +1,5 @@
 //! The co-simulation master: couples JournalBearing.fmu to SliderCrank.fmu through FMI 2.0
-//! only (the `fmi` crate's importer), with the couplings of DESIGN.md section 6.
+//! only (the `fmi` crate's importer), with the couplings of docs/theory.md section 4.
 
 mod coupling;
 mod output;

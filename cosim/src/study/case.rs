@@ -95,7 +95,7 @@ impl Case {
         self.revolutions * std::f64::consts::TAU / self.mechanism.drive.initial_speed_rad_s()
     }
 
-    /// The master's setup: FMU paths and parameters set by name (DESIGN.md section 4).
+    /// The master's setup: FMU paths and parameters set by name (docs/fmus.md).
     pub fn cosimulation_setup(&self, coupling: Coupling) -> CoSimulationSetup {
         let geometry = lubejoint::physics::BearingGeometry::paper(self.length_to_diameter);
         // Enumerations are set by item name: the FMUs' modelDescription.xml gives their values.

@@ -1,4 +1,4 @@
-//! The JournalBearing variable table (DESIGN.md section 4): names, value references, units,
+//! The JournalBearing variable table (docs/fmus.md): names, value references, units,
 //! start values. The start values are the paper's bearing (Table 2) with L/D = 0.5.
 
 use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable};
@@ -53,7 +53,7 @@ pub const CAVITATION_CLIP: i32 = 2;
 
 const FILM_MODEL: EnumType = EnumType {
     name: "FilmModel",
-    description: "Film-force model (DESIGN.md section 2)",
+    description: "Film-force model: three short-bearing closed forms or the finite-volume Reynolds solution (see the documentation)",
     items: &[
         EnumItem {
             name: "sommerfeld",

@@ -125,7 +125,7 @@ impl RawParameters {
             drive,
         };
         parameters.validate().map_err(|e| {
-            // Name the FMU variable, not the symbol of DESIGN.md the mechanism uses.
+            // Name the FMU variable, not the symbol the mechanism's equations use.
             let name = match e.name {
                 "r" => "crank_length",
                 "l" => "rod_length",
@@ -139,7 +139,7 @@ impl RawParameters {
                 other => other,
             };
             format!(
-                "parameter {name} = {} is invalid: {} ({} in DESIGN.md)",
+                "parameter {name} = {} is invalid: {} (symbol {} of the slider-crank equations)",
                 e.value, e.reason, e.name
             )
         })?;

@@ -1,4 +1,4 @@
-//! The SliderCrank variable table (DESIGN.md section 4). Start values are the paper's
+//! The SliderCrank variable table (docs/fmus.md). Start values are the paper's
 //! mechanism (Table 1), free crank from 250 rad/s, gravity along the slider axis.
 
 use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable};

@@ -1,6 +1,6 @@
 //! The discrete Reynolds operator in the line-of-centres frame.
 //!
-//! Integrating DESIGN.md's equation over cell (k, j) (θ width Δψ_k, height Δz) and changing the
+//! Integrating docs/theory.md's equation over cell (k, j) (θ width Δψ_k, height Δz) and changing the
 //! sign gives the symmetric M-matrix system A p = b with
 //!
 //!   (A p)_kj = w_j [g_k (p_kj − p_k+1,j) + g_k−1 (p_kj − p_k−1,j)] + d_k (T p_k·)_j,

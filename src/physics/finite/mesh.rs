@@ -1,7 +1,7 @@
 //! The finite-volume meshes: θ cells in the line-of-centres angle ψ, and the z cells folded about
 //! the mid-plane.
 //!
-//! ψ = θ − φ − π is measured from the maximum film (DESIGN.md section 1), so a mesh fixed in ψ
+//! ψ = θ − φ − π is measured from the maximum film (docs/theory.md section 1), so a mesh fixed in ψ
 //! turns with the line of centres and the answer cannot depend on where the journal points.
 
 use std::f64::consts::{PI, TAU};

@@ -30,7 +30,7 @@ pub(crate) struct JIntegrals<T> {
 }
 
 impl<T: Scalar> JIntegrals<T> {
-    /// Line-of-centres force (F_r, F_t) = −k [a J02 + b J11, a J11 + b J20] (DESIGN.md §2).
+    /// Line-of-centres force (F_r, F_t) = −k [a J02 + b J11, a J11 + b J20] (docs/theory.md section 2).
     pub fn forces(&self, k: f64, a: T, b: T) -> (T, T) {
         (
             -(a * self.j02 + b * self.j11) * k,
@@ -290,7 +290,7 @@ mod tests {
             .sum()
     }
 
-    // Expected values: quadrature of the integrands as defined in DESIGN.md section 2, for
+    // Expected values: quadrature of the integrands as defined in docs/theory.md section 2, for
     // intervals starting anywhere (so many wrap past ±π), including the exact ends ±π, 0.
     #[test]
     fn exact_integrals_match_quadrature() {

@@ -1,7 +1,7 @@
 //! The line-of-centres basis and the squeeze/whirl velocities, in Cartesian form.
 //!
 //! ε̇ = v·u/c and εφ̇ = v·t/c (u = e/|e|, t = u turned +90°) never divide by ε, so nothing is
-//! 0/0 at e = 0, where the line of centres is +X by convention (DESIGN.md section 2).
+//! 0/0 at e = 0, where the line of centres is +X by convention (docs/theory.md section 2).
 
 use super::Scalar;
 use crate::physics::BearingGeometry;
@@ -52,7 +52,7 @@ impl<T: Scalar> Frame<T> {
     }
 }
 
-/// k = μ R L³ / (2 c²) [N·s], the factor in front of the J integrals (DESIGN.md section 2).
+/// k = μ R L³ / (2 c²) [N·s], the factor in front of the J integrals (docs/theory.md section 2).
 pub(crate) fn force_scale(geometry: &BearingGeometry) -> f64 {
     let c = geometry.clearance_m;
     geometry.viscosity_pa_s * geometry.radius_m() * geometry.length_m.powi(3) / (2.0 * c * c)

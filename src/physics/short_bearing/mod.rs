@@ -1,5 +1,5 @@
 //! Short-bearing (Ocvirk) film models: Sommerfeld, Gümbel and the paper's Dynamic model
-//! (DESIGN.md section 2).
+//! (docs/theory.md section 2).
 //!
 //! All three integrate the same short-bearing pressure
 //! `p(θ, z) = G(θ)(z² − L²/4)/(2h³)` and differ only in where they keep it:

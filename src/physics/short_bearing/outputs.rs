@@ -1,7 +1,7 @@
 //! Derived outputs shared by the short-bearing models: p_max and its angle, θ1/θ2, friction
 //! torque and power loss.
 //!
-//! Friction (DESIGN.md section 2, "Petroff-type"): the shear stress of the film on the journal
+//! Friction (docs/theory.md section 2, "Petroff-type"): the shear stress of the film on the journal
 //! surface is τ = −μRω/h − (h/2R) ∂p/∂θ (Couette plus Poiseuille part; the journal surface moves
 //! at Rω, the bearing is still). Its torque about the journal axis, counter-clockwise positive,
 //! is the torque of the film on the journal:
