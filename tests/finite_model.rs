@@ -2,8 +2,8 @@
 //! invariance, warm start, and the analytic K, C against finite differences of its own force.
 
 use lubejoint::physics::{
-    BearingGeometry, Cavitation, Film, FilmError, FilmModel, FilmSpec, Finite, FiniteOptions,
-    Kinematics,
+    BearingGeometry, Cavitation, Film, FilmError, FilmModel, FilmSpec, Finite, FiniteMesh,
+    FiniteOptions, Kinematics,
 };
 use nalgebra::{Matrix2, Rotation2, Vector2};
 
@@ -22,6 +22,7 @@ fn model(g: BearingGeometry, cavitation: Cavitation, grading: f64) -> Finite {
         FiniteOptions {
             cavitation,
             theta_grading: grading,
+            mesh: FiniteMesh::Uniform,
             ..FiniteOptions::default()
         },
     )
@@ -256,6 +257,7 @@ fn pressure_field_layout() {
         FiniteOptions {
             n_theta: 24,
             n_z: 7,
+            mesh: FiniteMesh::Uniform,
             ..FiniteOptions::default()
         },
     )
@@ -283,6 +285,9 @@ fn film_enum_dispatches() {
     let k = state(&g, 0.5, 1.0);
     let mut film = Film::new(g, &FilmSpec::Finite(FiniteOptions::default())).unwrap();
     let a = film.evaluate(&k).unwrap();
-    let b = model(g, Cavitation::Reynolds, 0.0).evaluate(&k).unwrap();
+    let b = Finite::new(g, FiniteOptions::default())
+        .unwrap()
+        .evaluate(&k)
+        .unwrap();
     assert_eq!(a, b);
 }

@@ -1,7 +1,7 @@
 //! Physics checks of the Finite (FVM) model against independent references.
 
 use lubejoint::physics::{
-    BearingGeometry, Cavitation, FilmModel, Finite, FiniteOptions, Kinematics,
+    BearingGeometry, Cavitation, FilmModel, Finite, FiniteMesh, FiniteOptions, Kinematics,
 };
 use nalgebra::Vector2;
 use std::f64::consts::PI;
@@ -57,6 +57,7 @@ fn options(n_theta: usize, n_z: usize, cavitation: Cavitation) -> FiniteOptions 
         n_theta,
         n_z,
         cavitation,
+        mesh: FiniteMesh::Uniform,
         ..FiniteOptions::default()
     }
 }

@@ -20,6 +20,20 @@ pub enum Cavitation {
     Clip,
 }
 
+/// How the Finite model lays out its cells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FiniteMesh {
+    /// The model picks the cell counts from `accuracy` and L/D (once, when it is built) and
+    /// grades the θ cells toward h_min smoothly with ε, the axial cells toward the ends, so that
+    /// the force is within `accuracy` of the mesh-converged one for ε ≤ 0.99. Default.
+    Adaptive,
+    /// `n_theta` × `n_z` cells turning with the line of centres (graded by `theta_grading`).
+    Uniform,
+    /// `n_theta` × `n_z` uniform cells fixed in the bearing frame, θ faces at 2πk/n_theta from
+    /// +X (the paper's mesh).
+    Paper,
+}
+
 /// Options of the Finite (FVM) model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FiniteOptions {
@@ -40,10 +54,30 @@ pub struct FiniteOptions {
     /// scales like √(1 − ε)).
     #[serde(default)]
     pub theta_grading: f64,
+    /// The mesh (states saved before this option existed had the turning uniform mesh).
+    #[serde(default = "uniform_mesh")]
+    pub mesh: FiniteMesh,
+    /// `Adaptive` only: the target relative error of the film force against the mesh-converged
+    /// solution, in [`MIN_ACCURACY`, `MAX_ACCURACY`] (default 0.01).
+    #[serde(default = "default_accuracy")]
+    pub accuracy: f64,
 }
+
+/// Smallest accepted `accuracy` (the finest adaptive mesh still costs about a millisecond).
+pub const MIN_ACCURACY: f64 = 1e-4;
+/// Largest accepted `accuracy` (coarser meshes stop resolving the peak at all).
+pub const MAX_ACCURACY: f64 = 0.1;
 
 fn default_true() -> bool {
     true
+}
+
+fn uniform_mesh() -> FiniteMesh {
+    FiniteMesh::Uniform
+}
+
+fn default_accuracy() -> f64 {
+    0.01
 }
 
 impl Default for FiniteOptions {
@@ -55,6 +89,8 @@ impl Default for FiniteOptions {
             tolerance: 1e-10,
             circumferential_flow: true,
             theta_grading: 0.0,
+            mesh: FiniteMesh::Adaptive,
+            accuracy: default_accuracy(),
         }
     }
 }

@@ -6,7 +6,9 @@
 
 use std::f64::consts::{PI, TAU};
 
-/// θ mesh in ψ ∈ [0, 2π]: faces ψ_0 = 0 < … < ψ_n = 2π (cell k spans [ψ_k, ψ_k+1]).
+/// θ mesh in ψ: faces ψ_0 = δ < … < ψ_n = δ + 2π (cell k spans [ψ_k, ψ_k+1]). The offset δ
+/// is 0 for a mesh turning with the line of centres and −φ − π for one fixed in the bearing
+/// frame (θ faces at 2πk/n, the paper's mesh), so that cell k is always the same cell.
 ///
 /// Uniform, or graded toward h_min (ψ = π) by the Sommerfeld substitution
 /// tan(ψ/2) = a tan(γ/2), a = √((1 + ε_m)/(1 − ε_m)), ε_m = g·ε, with γ uniform: the map's slope
@@ -29,8 +31,9 @@ pub(super) struct ThetaMesh {
 
 impl ThetaMesh {
     /// Builds (or rebuilds in place, without allocating after the first call) the mesh for
-    /// grading `grading` at eccentricity ratio `eps`; `clearance_m` converts dψ/dε to dψ/de_r.
-    pub fn rebuild(&mut self, n: usize, grading: f64, eps: f64, clearance_m: f64) {
+    /// grading `grading` at eccentricity ratio `eps`, starting at ψ = `offset`; `clearance_m`
+    /// converts dψ/dε to dψ/de_r. A graded mesh needs offset 0 (it is graded toward ψ = π).
+    pub fn rebuild(&mut self, n: usize, grading: f64, eps: f64, clearance_m: f64, offset: f64) {
         self.n = n;
         for v in [&mut self.face, &mut self.face_rate] {
             v.resize(n + 1, 0.0);
@@ -65,12 +68,14 @@ impl ThetaMesh {
             } else {
                 map(k as f64 * step)
             };
+            let psi = psi + offset;
             self.face[k] = psi;
             self.face_rate[k] = rate;
             (self.sin_face[k], self.cos_face[k]) = psi.sin_cos();
         }
         for k in 0..n {
             let (psi, rate) = map((k as f64 + 0.5) * step);
+            let psi = psi + offset;
             self.centre[k] = psi;
             self.centre_rate[k] = rate;
             (self.sin_centre[k], self.cos_centre[k]) = psi.sin_cos();
@@ -98,34 +103,48 @@ impl ThetaMesh {
     }
 }
 
-/// Axial mesh: `n_z` uniform cells on [−L/2, L/2], p = 0 at both ends. The solution is even in
-/// z (h, the source and the boundary conditions are), so the unknowns are the `m = ⌈n_z/2⌉`
-/// cells of one half: with P the prolongation (half → full), the folded operator is PᵀT P / 2,
-/// symmetric, and `weight` = (multiplicity of the folded cell) / 2 scales the θ terms and the
-/// source in the same way.
+/// Axial mesh: `n_z` cells on [−L/2, L/2], p = 0 at both ends, uniform or graded toward the
+/// ends (where a long bearing's pressure falls from its plateau to zero over a length of the
+/// order of the θ width of the peak). The solution is even in z (h, the source and the boundary
+/// conditions are), so the unknowns are the `m = ⌈n_z/2⌉` cells of one half: with P the
+/// prolongation (half → full), the folded operator is PᵀT P / 2, symmetric, and `weight` =
+/// (multiplicity of the folded cell) / 2 · Δz_j / `dz` scales the θ terms and the source in the
+/// same way (the θ coefficients carry the reference height `dz`).
 #[derive(Debug, Clone, Default)]
 pub(super) struct AxialMesh {
     pub n_z: usize,
     pub m: usize,
-    /// Cell height Δz [m].
+    /// Reference cell height L/n_z [m] (the height of every cell of a uniform mesh).
     pub dz: f64,
-    /// Folded −d²/dz² (times Δz): diagonal [1/m] and coupling of j with j + 1 [1/m] (< 0).
+    /// Folded z-flux operator: diagonal [1/m] and coupling of j with j + 1 [1/m] (< 0).
     pub diag: Vec<f64>,
     pub off: Vec<f64>,
-    /// 1 for mirrored cells, ½ for the middle cell of an odd n_z.
+    /// (1 for mirrored cells, ½ for the middle cell of an odd n_z) · Δz_j / dz.
     pub weight: Vec<f64>,
     /// Centres of all n_z cells [m].
     pub z_centre: Vec<f64>,
 }
 
 impl AxialMesh {
-    pub fn new(n_z: usize, length_m: f64) -> Self {
+    /// `end_grading` in [0, 1]: the faces are z_f = L/2 · ((1 − a) s + a sin(π s / 2)) for s
+    /// uniform in [−1, 1], so a = 0 is uniform and a = 1 shrinks the end cells to about
+    /// π/n_z of the uniform height (the middle cells grow to π/2 of it).
+    pub fn new(n_z: usize, length_m: f64, end_grading: f64, parabolic_wall: bool) -> Self {
         let m = n_z.div_ceil(2);
         let dz = length_m / n_z as f64;
+        let a = end_grading;
+        let face: Vec<f64> = (0..=n_z)
+            .map(|i| {
+                let s = 2.0 * i as f64 / n_z as f64 - 1.0;
+                0.5 * length_m * ((1.0 - a) * s + a * (0.5 * std::f64::consts::PI * s).sin())
+            })
+            .collect();
+        let z_centre: Vec<f64> = (0..n_z).map(|j| 0.5 * (face[j] + face[j + 1])).collect();
         let fold = |a: usize| a.min(n_z - 1 - a);
         let mut diag = vec![0.0; m];
         let mut off = vec![0.0; m.saturating_sub(1)];
-        // Full operator: conductance 1/Δz between cells, 2/Δz from an end cell to its wall.
+        // Full operator: conductance 1/(distance between centres) between cells, 1/(half the
+        // height) from an end cell to its wall.
         let mut add = |a: usize, b: usize, value: f64| {
             let (ra, rb) = (fold(a), fold(b));
             if ra == rb {
@@ -134,20 +153,32 @@ impl AxialMesh {
                 off[ra] += 0.5 * value;
             }
         };
+        // The plain wall conductance 1/(Δz/2) is a one-sided difference; `parabolic_wall`
+        // divides it by 1 − 2Δz/(3L), which makes the flux exact for the cell averages of the
+        // short-bearing parabola (p = 0 at the wall, p'' constant), removing the leading axial
+        // error where the profile is nearly parabolic.
+        let tune = if parabolic_wall { 1.0 } else { 0.0 };
+        let wall = |height: f64| 2.0 / height / (1.0 - tune * 2.0 * height / (3.0 * length_m));
         for a in 0..n_z {
-            let wall = if a == 0 || a == n_z - 1 { 2.0 } else { 0.0 };
-            let neighbours = if a == 0 || a == n_z - 1 { 1.0 } else { 2.0 };
-            add(a, a, (wall + neighbours) / dz);
+            if a == 0 {
+                add(a, a, wall(face[1] - face[0]));
+            }
+            if a == n_z - 1 {
+                add(a, a, wall(face[n_z] - face[n_z - 1]));
+            }
             if a + 1 < n_z {
-                add(a, a + 1, -1.0 / dz);
-                add(a + 1, a, -1.0 / dz);
+                let g = 1.0 / (z_centre[a + 1] - z_centre[a]);
+                add(a, a, g);
+                add(a + 1, a + 1, g);
+                add(a, a + 1, -g);
+                add(a + 1, a, -g);
             }
         }
         let weight = (0..m)
-            .map(|j| if n_z - 1 - j == j { 0.5 } else { 1.0 })
-            .collect();
-        let z_centre = (0..n_z)
-            .map(|j| -0.5 * length_m + (j as f64 + 0.5) * dz)
+            .map(|j| {
+                let multiplicity = if n_z - 1 - j == j { 0.5 } else { 1.0 };
+                multiplicity * (face[j + 1] - face[j]) / dz
+            })
             .collect();
         Self {
             n_z,

@@ -14,6 +14,7 @@ mod assemble;
 mod complementarity;
 mod envelope;
 mod field;
+mod layout;
 mod mesh;
 mod sensitivity;
 
@@ -21,11 +22,12 @@ pub use field::PressureField;
 
 use super::{
     BearingGeometry, Cavitation, FilmCoefficients, FilmError, FilmModel, FilmOutput, FiniteOptions,
-    Kinematics,
+    Kinematics, MAX_ACCURACY, MIN_ACCURACY,
 };
 use assemble::{Columns, Direction, Frame};
 use complementarity::Workspace;
 use field::Direction2;
+use layout::Layout;
 use mesh::{AxialMesh, ThetaMesh};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -56,6 +58,7 @@ pub struct Finite {
 
 #[derive(Debug, Clone)]
 struct Inner {
+    layout: Layout,
     theta: ThetaMesh,
     axial: AxialMesh,
     /// Folded pressure of the last solution [Pa] (cell order k·m + j).
@@ -157,6 +160,9 @@ impl FiniteOptions {
                 "must be in [0, 1)",
             ));
         }
+        if !(MIN_ACCURACY..=MAX_ACCURACY).contains(&self.accuracy) {
+            return Err(invalid("accuracy", self.accuracy, "must be in [1e-4, 0.1]"));
+        }
         Ok(())
     }
 }
@@ -166,10 +172,16 @@ impl Finite {
     pub fn new(geometry: BearingGeometry, options: FiniteOptions) -> Result<Self, FilmError> {
         geometry.validate()?;
         options.validate()?;
+        let layout = Layout::new(&options, &geometry);
         let mut theta = ThetaMesh::default();
-        theta.rebuild(options.n_theta, 0.0, 0.0, geometry.clearance_m);
-        let axial = AxialMesh::new(options.n_z, geometry.length_m);
-        let cells = options.n_theta * options.n_z.div_ceil(2);
+        theta.rebuild(layout.n_theta, 0.0, 0.0, geometry.clearance_m, 0.0);
+        let axial = AxialMesh::new(
+            layout.n_z,
+            geometry.length_m,
+            layout.end_grading,
+            layout.parabolic_wall,
+        );
+        let cells = layout.n_theta * layout.n_z.div_ceil(2);
         Ok(Self {
             geometry,
             options,
@@ -177,6 +189,7 @@ impl Finite {
             last_solves: 0,
             warm: false,
             inner: Box::new(Inner {
+                layout,
                 theta,
                 axial,
                 pressure: vec![0.0; cells],
@@ -265,12 +278,21 @@ impl Finite {
         kinematics: &Kinematics,
     ) -> Result<(Direction2, Frame, FilmOutput), FilmError> {
         let (dir, frame) = self.frame_of(kinematics)?;
-        if self.options.theta_grading > 0.0 {
+        let layout = self.inner.layout;
+        if layout.fixed_in_bearing {
+            // ψ = θ − φ − π: the faces θ = 2πk/n seen from the current line of centres.
+            let phi = dir.sin_phi.atan2(dir.cos_phi);
+            let offset = -phi - mesh::ThetaMesh::psi_min_film();
+            self.inner
+                .theta
+                .rebuild(layout.n_theta, 0.0, 0.0, self.geometry.clearance_m, offset);
+        } else if layout.theta_grading > 0.0 {
             self.inner.theta.rebuild(
-                self.options.n_theta,
-                self.options.theta_grading,
+                layout.n_theta,
+                layout.theta_grading,
                 frame.e_r / self.geometry.clearance_m,
                 self.geometry.clearance_m,
+                0.0,
             );
         }
         self.inner
@@ -370,7 +392,7 @@ impl Finite {
         let dfdv = rot * dfdv_local * rot.transpose();
         let dfde_r = rot * Vector2::new(d_er[0], d_er[1]);
         let eps = frame.e_r / self.geometry.clearance_m;
-        let dfde_t = if eps > EPS_MESH_FOLLOWS {
+        let dfde_t = if eps > EPS_MESH_FOLLOWS && !self.inner.layout.fixed_in_bearing {
             // F(Q e, Q v) = Q F(e, v) for every rotation Q (the mesh turns with e), so along
             // e_t: |e| ∂F/∂e_t = J F − (∂F/∂v) J v, J the 90° rotation. This includes the mesh
             // turning, so it is the exact derivative of what `evaluate` returns.
@@ -380,6 +402,8 @@ impl Finite {
             let jv = Vector2::new(-v.y, v.x);
             (jf - dfdv * jv) / frame.e_r
         } else {
+            // A mesh fixed in the bearing does not move when e turns (nor, by convention, the
+            // +X line of centres at e = 0).
             let d_et = d(Direction::TangentialFixedMesh);
             rot * Vector2::new(d_et[0], d_et[1])
         };

@@ -1,0 +1,81 @@
+//! Which mesh an evaluation uses: the cell counts, how the θ cells are graded and whether
+//! they turn with the line of centres, resolved once from the options when the model is built.
+//!
+//! `Adaptive` fixes the cell counts from the accuracy and L/D at construction and lets only the
+//! grading vary with ε (smoothly), so the force has no jumps along a trajectory. The θ cells sit
+//! at the Sommerfeld angles of ε itself (grading 1): in the mapped angle γ, tan(ψ/2) =
+//! √((1 + ε)/(1 − ε)) tan(γ/2), the short-bearing pressure sin ψ/(1 + ε cos ψ)³ dψ/dγ becomes
+//! the trigonometric polynomial sin γ (1 − ε cos γ)² / (1 − ε²)^{5/2}, and the long-bearing one
+//! is as tame, so a fixed number of γ cells resolves the peak about equally well at every ε.
+
+use crate::physics::{BearingGeometry, FiniteMesh, FiniteOptions};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Layout {
+    pub n_theta: usize,
+    pub n_z: usize,
+    /// θ grading toward h_min (see `ThetaMesh::rebuild`); 0 = uniform.
+    pub theta_grading: f64,
+    /// Axial grading toward the ends (see `AxialMesh::new`); 0 = uniform.
+    pub end_grading: f64,
+    /// Parabola-exact wall conductance (see `AxialMesh::new`).
+    pub parabolic_wall: bool,
+    /// Cells fixed in the bearing frame (the paper's mesh) instead of turning with e.
+    pub fixed_in_bearing: bool,
+}
+
+impl Layout {
+    pub fn new(options: &FiniteOptions, geometry: &BearingGeometry) -> Self {
+        match options.mesh {
+            FiniteMesh::Uniform => Self {
+                n_theta: options.n_theta,
+                n_z: options.n_z,
+                theta_grading: options.theta_grading,
+                end_grading: 0.0,
+                parabolic_wall: false,
+                fixed_in_bearing: false,
+            },
+            FiniteMesh::Paper => Self {
+                n_theta: options.n_theta,
+                n_z: options.n_z,
+                theta_grading: 0.0,
+                end_grading: 0.0,
+                parabolic_wall: false,
+                fixed_in_bearing: true,
+            },
+            FiniteMesh::Adaptive => {
+                adaptive(options.accuracy, geometry.length_m / geometry.diameter_m)
+            }
+        }
+    }
+}
+
+/// Fraction of `accuracy` given to each direction's discretisation error (the rest is margin
+/// for states between those measured).
+const SHARE: f64 = 0.35;
+/// θ error ≈ THETA_ERROR / n_theta², measured at grading 0.95 (the worst case over ε ≤ 0.99,
+/// L/D 0.1 … 2, rotation, squeeze and mixed states, against a 320 × 96 mesh).
+const THETA_ERROR: f64 = 9.2;
+/// θ grading of the adaptive mesh: the Sommerfeld angles of 0.95 ε (1 would leave a single
+/// cell over most of the divergent film at ε = 0.99; 0.95 measured best).
+const THETA_GRADING: f64 = 0.95;
+
+/// The adaptive cell counts and gradings (tests/finite_accuracy.rs checks the errors they give).
+fn adaptive(accuracy: f64, l_over_d: f64) -> Layout {
+    // Axial error ≈ z_error / n_z²: measured 0.38 (L/D 0.1), 1.15 (0.25), 1.74 (0.5),
+    // 1.7 (1), 2.0 (2) with the grading below; this fit bounds it.
+    let z_error = 2.2 * l_over_d / (l_over_d + 0.15);
+    // Short bearings keep the parabola-exact uniform cells; longer ones, whose pressure falls
+    // from a plateau near the ends, grade toward the ends.
+    let end_grading = (0.6 + 0.18 * l_over_d.log2()).clamp(0.0, 0.9);
+    let count =
+        |error: f64, min: usize| ((error / (SHARE * accuracy)).sqrt().ceil() as usize).max(min);
+    Layout {
+        n_theta: count(THETA_ERROR, 16),
+        n_z: count(z_error, 6),
+        theta_grading: THETA_GRADING,
+        end_grading,
+        parabolic_wall: true,
+        fixed_in_bearing: false,
+    }
+}
