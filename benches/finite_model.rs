@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lubejoint::physics::{
-    BearingGeometry, Cavitation, FilmModel, Finite, FiniteOptions, Kinematics,
+    BearingGeometry, Cavitation, FilmModel, Finite, FiniteMesh, FiniteOptions, Kinematics,
 };
 use std::hint::black_box;
 
@@ -34,13 +34,18 @@ fn trajectory(g: &BearingGeometry) -> Vec<Kinematics> {
 fn bench(crit: &mut Criterion) {
     let g = BearingGeometry::paper(0.5);
     let path = trajectory(&g);
-    for cavitation in [Cavitation::Reynolds, Cavitation::Clip] {
+    for (mesh, cavitation) in [
+        (FiniteMesh::Adaptive, Cavitation::Reynolds),
+        (FiniteMesh::Uniform, Cavitation::Reynolds),
+        (FiniteMesh::Uniform, Cavitation::Clip),
+    ] {
         let options = FiniteOptions {
             cavitation,
+            mesh,
             ..FiniteOptions::default()
         };
-        let name = format!("{cavitation:?}").to_lowercase();
-        crit.bench_function(&format!("finite30x30/{name}/cold"), |b| {
+        let name = format!("{mesh:?}/{cavitation:?}").to_lowercase();
+        crit.bench_function(&format!("finite/{name}/cold"), |b| {
             let mut i = 0;
             b.iter(|| {
                 i = (i + 1) % path.len();
@@ -48,7 +53,7 @@ fn bench(crit: &mut Criterion) {
                 black_box(m.evaluate(&path[i]).unwrap())
             })
         });
-        crit.bench_function(&format!("finite30x30/{name}/warm"), |b| {
+        crit.bench_function(&format!("finite/{name}/warm"), |b| {
             let mut m = Finite::new(g, options).unwrap();
             let mut i = 0;
             b.iter(|| {
@@ -56,7 +61,7 @@ fn bench(crit: &mut Criterion) {
                 black_box(m.evaluate(&path[i]).unwrap())
             })
         });
-        crit.bench_function(&format!("finite30x30/{name}/warm_linearized"), |b| {
+        crit.bench_function(&format!("finite/{name}/warm_linearized"), |b| {
             let mut m = Finite::new(g, options).unwrap();
             let mut i = 0;
             b.iter(|| {

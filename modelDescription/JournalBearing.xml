@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table in src/fmus by `cargo xtask xml`; do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{3f9c1b7a-2e64-4d58-b0a3-7c15e9d2f461}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="JournalBearing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -58,6 +58,13 @@
         <Item name="clip" value="2" description="Linear solve, then negative pressures set to zero"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="Mesh" description="Cell layout of the finite model">
+      <Enumeration>
+        <Item name="adaptive" value="1" description="Chosen by the model so that the force is within accuracy of the mesh-converged one (eps &lt;= 0.99, L/D 0.1 to 2): cell counts fixed from accuracy and L/D at initialization, cells graded toward the minimum film as eps grows and toward the bearing ends"/>
+        <Item name="uniform" value="2" description="n_theta x n_z uniform cells turning with the line of centres"/>
+        <Item name="paper" value="3" description="n_theta x n_z uniform cells fixed in the bearing, first cell face at +X (the paper&apos;s mesh)"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life-cycle events: instantiation, initialization, reset, state save/restore"/>
@@ -98,11 +105,11 @@
       <Integer start="100"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="n_theta" valueReference="8" description="Finite model: cells around the circumference" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="n_theta" valueReference="8" description="Finite model, mesh = uniform or paper: cells around the circumference" causality="parameter" variability="fixed" initial="exact">
       <Integer start="30"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="n_z" valueReference="9" description="Finite model: cells along the axis" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="n_z" valueReference="9" description="Finite model, mesh = uniform or paper: cells along the axis" causality="parameter" variability="fixed" initial="exact">
       <Integer start="30"/>
     </ScalarVariable>
     <!-- index 10 -->
@@ -110,132 +117,140 @@
       <Enumeration declaredType="Cavitation" start="1"/>
     </ScalarVariable>
     <!-- index 11 -->
+    <ScalarVariable name="mesh" valueReference="11" description="Finite model: cell layout (n_theta and n_z apply to uniform and paper only)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Mesh" start="1"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="accuracy" valueReference="12" description="Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.01"/>
+    </ScalarVariable>
+    <!-- index 13 -->
     <ScalarVariable name="e_x" valueReference="20" description="Journal centre minus bearing centre, X (bearing frame)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 12 -->
+    <!-- index 14 -->
     <ScalarVariable name="e_y" valueReference="21" description="Journal centre minus bearing centre, Y (bearing frame)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 13 -->
+    <!-- index 15 -->
     <ScalarVariable name="v_x" valueReference="22" description="de_x/dt" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 14 -->
+    <!-- index 16 -->
     <ScalarVariable name="v_y" valueReference="23" description="de_y/dt" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 17 -->
     <ScalarVariable name="omega" valueReference="24" description="Journal angular velocity relative to the bearing, counter-clockwise positive" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 18 -->
     <ScalarVariable name="F_x" valueReference="40" description="Force of the film on the journal, X" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 19 -->
     <ScalarVariable name="F_y" valueReference="41" description="Force of the film on the journal, Y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 20 -->
     <ScalarVariable name="eps" valueReference="42" description="Eccentricity ratio |e|/c" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 21 -->
     <ScalarVariable name="h_min" valueReference="43" description="Minimum film thickness c(1 - eps)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 22 -->
     <ScalarVariable name="p_max" valueReference="44" description="Largest film pressure (gauge)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 23 -->
     <ScalarVariable name="theta_1" valueReference="45" description="Start of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 24 -->
     <ScalarVariable name="theta_2" valueReference="46" description="End of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 25 -->
     <ScalarVariable name="K_xx" valueReference="47" description="Stiffness -dF_x/de_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 26 -->
     <ScalarVariable name="K_xy" valueReference="48" description="Stiffness -dF_x/de_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 27 -->
     <ScalarVariable name="K_yx" valueReference="49" description="Stiffness -dF_y/de_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 28 -->
     <ScalarVariable name="K_yy" valueReference="50" description="Stiffness -dF_y/de_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 29 -->
     <ScalarVariable name="C_xx" valueReference="51" description="Damping -dF_x/dv_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 30 -->
     <ScalarVariable name="C_xy" valueReference="52" description="Damping -dF_x/dv_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 31 -->
     <ScalarVariable name="C_yx" valueReference="53" description="Damping -dF_y/dv_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 32 -->
     <ScalarVariable name="C_yy" valueReference="54" description="Damping -dF_y/dv_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 33 -->
     <ScalarVariable name="friction_torque" valueReference="55" description="Viscous torque of the film on the journal about its axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 34 -->
     <ScalarVariable name="power_loss" valueReference="56" description="Power dissipated in the film by shear" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="16" dependencies="11 12 13 14 15"/>
-      <Unknown index="17" dependencies="11 12 13 14 15"/>
-      <Unknown index="18" dependencies="11 12"/>
-      <Unknown index="19" dependencies="11 12"/>
-      <Unknown index="20" dependencies="11 12 13 14 15"/>
-      <Unknown index="21" dependencies="11 12 13 14 15"/>
-      <Unknown index="22" dependencies="11 12 13 14 15"/>
-      <Unknown index="23" dependencies="11 12 13 14 15"/>
-      <Unknown index="24" dependencies="11 12 13 14 15"/>
-      <Unknown index="25" dependencies="11 12 13 14 15"/>
-      <Unknown index="26" dependencies="11 12 13 14 15"/>
-      <Unknown index="27" dependencies="11 12 13 14 15"/>
-      <Unknown index="28" dependencies="11 12 13 14 15"/>
-      <Unknown index="29" dependencies="11 12 13 14 15"/>
-      <Unknown index="30" dependencies="11 12 13 14 15"/>
-      <Unknown index="31" dependencies="11 12 13 14 15"/>
-      <Unknown index="32" dependencies="11 12 13 14 15"/>
+      <Unknown index="18" dependencies="13 14 15 16 17"/>
+      <Unknown index="19" dependencies="13 14 15 16 17"/>
+      <Unknown index="20" dependencies="13 14"/>
+      <Unknown index="21" dependencies="13 14"/>
+      <Unknown index="22" dependencies="13 14 15 16 17"/>
+      <Unknown index="23" dependencies="13 14 15 16 17"/>
+      <Unknown index="24" dependencies="13 14 15 16 17"/>
+      <Unknown index="25" dependencies="13 14 15 16 17"/>
+      <Unknown index="26" dependencies="13 14 15 16 17"/>
+      <Unknown index="27" dependencies="13 14 15 16 17"/>
+      <Unknown index="28" dependencies="13 14 15 16 17"/>
+      <Unknown index="29" dependencies="13 14 15 16 17"/>
+      <Unknown index="30" dependencies="13 14 15 16 17"/>
+      <Unknown index="31" dependencies="13 14 15 16 17"/>
+      <Unknown index="32" dependencies="13 14 15 16 17"/>
+      <Unknown index="33" dependencies="13 14 15 16 17"/>
+      <Unknown index="34" dependencies="13 14 15 16 17"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

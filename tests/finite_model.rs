@@ -17,12 +17,16 @@ fn state(g: &BearingGeometry, eps: f64, angle: f64) -> Kinematics {
 }
 
 fn model(g: BearingGeometry, cavitation: Cavitation, grading: f64) -> Finite {
+    model_on(g, cavitation, grading, FiniteMesh::Uniform)
+}
+
+fn model_on(g: BearingGeometry, cavitation: Cavitation, grading: f64, mesh: FiniteMesh) -> Finite {
     Finite::new(
         g,
         FiniteOptions {
             cavitation,
             theta_grading: grading,
-            mesh: FiniteMesh::Uniform,
+            mesh,
             ..FiniteOptions::default()
         },
     )
@@ -45,6 +49,9 @@ fn rejects_bad_options_and_inputs() {
     }
     for theta_grading in [-0.1, 1.0, f64::NAN] {
         bad(FiniteOptions { theta_grading, ..d }, "theta_grading");
+    }
+    for accuracy in [0.0, 9e-5, 0.11, f64::NAN, f64::INFINITY] {
+        bad(FiniteOptions { accuracy, ..d }, "accuracy");
     }
     let mut bad_geometry = g;
     bad_geometry.clearance_m = f64::NAN;
@@ -188,17 +195,30 @@ fn warm_start_matches_cold_start() {
 #[test]
 fn coefficients_match_finite_differences() {
     let g = BearingGeometry::paper(0.5);
-    for (cavitation, grading, eps, angle) in [
-        (Cavitation::Reynolds, 0.0, 0.6, 0.4),
-        (Cavitation::Clip, 0.0, 0.6, 0.4),
-        (Cavitation::Reynolds, 0.8, 0.85, -2.0),
-        (Cavitation::Clip, 0.8, 0.3, 2.5),
+    use FiniteMesh::{Adaptive, Paper, Uniform};
+    for (mesh, cavitation, grading, eps, angle) in [
+        (Uniform, Cavitation::Reynolds, 0.0, 0.6, 0.4),
+        (Uniform, Cavitation::Clip, 0.0, 0.6, 0.4),
+        (Uniform, Cavitation::Reynolds, 0.8, 0.85, -2.0),
+        (Uniform, Cavitation::Clip, 0.8, 0.3, 2.5),
+        // The adaptive mesh grades with ε (its faces move with e_r) and turns with e.
+        (Adaptive, Cavitation::Reynolds, 0.0, 0.95, 1.1),
+        (Adaptive, Cavitation::Clip, 0.0, 0.7, -0.6),
+        (Adaptive, Cavitation::Reynolds, 0.0, 0.4, 2.9),
+        // The paper's mesh stays in the bearing: no turning term.
+        (Paper, Cavitation::Reynolds, 0.0, 0.6, 0.4),
+        (Paper, Cavitation::Clip, 0.0, 0.85, -2.0),
     ] {
         let k = state(&g, eps, angle);
-        let (_, coef) = model(g, cavitation, grading)
+        let (_, coef) = model_on(g, cavitation, grading, mesh)
             .evaluate_linearized(&k)
             .unwrap();
-        let f = |k: &Kinematics| model(g, cavitation, grading).evaluate(k).unwrap().force_n;
+        let f = |k: &Kinematics| {
+            model_on(g, cavitation, grading, mesh)
+                .evaluate(k)
+                .unwrap()
+                .force_n
+        };
         let he = 1e-7 * g.clearance_m;
         let hv = 1e-7 * k.velocity_m_s.norm();
         let mut fd_k = Matrix2::zeros();
@@ -221,19 +241,19 @@ fn coefficients_match_finite_differences() {
         let close = |a: f64, b: f64| a.abs().max(b.abs()) * 1e-5;
         let rel = |a: Matrix2<f64>, b: Matrix2<f64>| (a - b).norm() / b.norm();
         println!(
-            "{cavitation:?} g {grading}: K rel {:.2e}, C rel {:.2e}",
+            "{mesh:?} {cavitation:?} g {grading}: K rel {:.2e}, C rel {:.2e}",
             rel(coef.stiffness_n_m, fd_k),
             rel(coef.damping_n_s_m, fd_c)
         );
         assert!(
             rel(coef.stiffness_n_m, fd_k) < 1e-6,
-            "{cavitation:?} g {grading}: K {} vs FD {}",
+            "{mesh:?} {cavitation:?} g {grading}: K {} vs FD {}",
             coef.stiffness_n_m,
             fd_k
         );
         assert!(
             rel(coef.damping_n_s_m, fd_c) < 1e-6,
-            "{cavitation:?} g {grading}: C {} vs FD {}",
+            "{mesh:?} {cavitation:?} g {grading}: C {} vs FD {}",
             coef.damping_n_s_m,
             fd_c
         );

@@ -124,11 +124,19 @@ fn journal_bearing_refuses_out_of_range_parameters() {
             &[model, ("quadrature_points", Int(100_001))],
             "must be in 1..=100000",
         );
+        for accuracy in [0.0, 9e-5, 0.11, -0.01, f64::NAN, f64::INFINITY] {
+            assert_refused(
+                &bearing,
+                &[model, ("accuracy", Real(accuracy))],
+                "must be in [1e-4, 0.1]",
+            );
+        }
     }
     for (name, values) in [
         ("model", [0, 5, -1]),
         ("quadrature", [0, 3, i32::MAX]),
         ("cavitation", [0, 3, i32::MIN]),
+        ("mesh", [0, 4, -1]),
     ] {
         for value in values {
             assert_refused(&bearing, &[(name, Int(value))], "must be one of");
@@ -143,6 +151,18 @@ fn journal_bearing_refuses_out_of_range_parameters() {
         &bearing,
         &[("quadrature", Int(2)), ("quadrature_points", Int(100_000))],
     );
+    for mesh in 1..=3 {
+        for accuracy in [1e-4, 0.1] {
+            assert_accepted(
+                &bearing,
+                &[
+                    ("model", Int(4)),
+                    ("mesh", Int(mesh)),
+                    ("accuracy", Real(accuracy)),
+                ],
+            );
+        }
+    }
 }
 
 #[test]

@@ -24,6 +24,7 @@ impl CoSimModel for JournalBearing {
             L => p.length_m,
             C => p.clearance_m,
             MU => p.viscosity_pa_s,
+            ACCURACY => p.accuracy,
             E_X => self.e_m[0],
             E_Y => self.e_m[1],
             V_X => self.v_m_s[0],
@@ -69,6 +70,7 @@ impl CoSimModel for JournalBearing {
             L => &mut p.length_m,
             C => &mut p.clearance_m,
             MU => &mut p.viscosity_pa_s,
+            ACCURACY => &mut p.accuracy,
             E_X => &mut self.e_m[0],
             E_Y => &mut self.e_m[1],
             V_X => &mut self.v_m_s[0],
@@ -95,6 +97,7 @@ impl CoSimModel for JournalBearing {
             N_THETA => p.n_theta,
             N_Z => p.n_z,
             CAVITATION => p.cavitation,
+            MESH => p.mesh,
             _ => return Err(format!("no integer variable has value reference {vr}")),
         })
     }
@@ -108,6 +111,7 @@ impl CoSimModel for JournalBearing {
             N_THETA => &mut p.n_theta,
             N_Z => &mut p.n_z,
             CAVITATION => &mut p.cavitation,
+            MESH => &mut p.mesh,
             _ => return Err(format!("integer value reference {vr} cannot be set")),
         };
         *slot = value;

@@ -12,7 +12,7 @@ pub mod variables;
 use crate::fmi2::{CoSimModel, ValueRef, VarType, Variable};
 use crate::physics::{
     BearingGeometry, Cavitation, Film, FilmCoefficients, FilmError, FilmModel, FilmOutput,
-    FilmSpec, FiniteOptions, Kinematics, Quadrature,
+    FilmSpec, FiniteMesh, FiniteOptions, Kinematics, Quadrature,
 };
 use serde::{Deserialize, Serialize};
 use variables::*;
@@ -30,6 +30,8 @@ struct Parameters {
     n_theta: i32,
     n_z: i32,
     cavitation: i32,
+    mesh: i32,
+    accuracy: f64,
 }
 
 /// The film evaluated at the current inputs, if it has been since they last changed.
@@ -85,6 +87,8 @@ impl Default for JournalBearing {
                 n_theta: 0,
                 n_z: 0,
                 cavitation: 0,
+                mesh: 0,
+                accuracy: 0.0,
             },
             e_m: [0.0; 2],
             v_m_s: [0.0; 2],
@@ -165,6 +169,7 @@ impl Parameters {
         enum_item("model", MODEL, self.model)?;
         enum_item("quadrature", QUADRATURE, self.quadrature)?;
         enum_item("cavitation", CAVITATION, self.cavitation)?;
+        enum_item("mesh", MESH, self.mesh)?;
         let points = count(
             "quadrature_points",
             self.quadrature_points,
@@ -182,10 +187,17 @@ impl Parameters {
             CAVITATION_CLIP => Cavitation::Clip,
             _ => Cavitation::Reynolds,
         };
+        let mesh = match self.mesh {
+            MESH_UNIFORM => FiniteMesh::Uniform,
+            MESH_PAPER => FiniteMesh::Paper,
+            _ => FiniteMesh::Adaptive,
+        };
         let finite = FiniteOptions {
             n_theta,
             n_z,
             cavitation,
+            mesh,
+            accuracy: self.accuracy,
             ..FiniteOptions::default()
         };
         finite.validate().map_err(|e| e.to_string())?;

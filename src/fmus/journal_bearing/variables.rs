@@ -15,6 +15,8 @@ pub const QUADRATURE_POINTS: ValueRef = 7;
 pub const N_THETA: ValueRef = 8;
 pub const N_Z: ValueRef = 9;
 pub const CAVITATION: ValueRef = 10;
+pub const MESH: ValueRef = 11;
+pub const ACCURACY: ValueRef = 12;
 // Inputs.
 pub const E_X: ValueRef = 20;
 pub const E_Y: ValueRef = 21;
@@ -50,6 +52,9 @@ pub const QUADRATURE_EXACT: i32 = 1;
 pub const QUADRATURE_RECTANGLE: i32 = 2;
 pub const CAVITATION_REYNOLDS: i32 = 1;
 pub const CAVITATION_CLIP: i32 = 2;
+pub const MESH_ADAPTIVE: i32 = 1;
+pub const MESH_UNIFORM: i32 = 2;
+pub const MESH_PAPER: i32 = 3;
 
 const FILM_MODEL: EnumType = EnumType {
     name: "FilmModel",
@@ -111,6 +116,28 @@ const CAVITATION_TYPE: EnumType = EnumType {
     ],
 };
 
+const MESH_TYPE: EnumType = EnumType {
+    name: "Mesh",
+    description: "Cell layout of the finite model",
+    items: &[
+        EnumItem {
+            name: "adaptive",
+            value: MESH_ADAPTIVE,
+            description: "Chosen by the model so that the force is within accuracy of the mesh-converged one (eps <= 0.99, L/D 0.1 to 2): cell counts fixed from accuracy and L/D at initialization, cells graded toward the minimum film as eps grows and toward the bearing ends",
+        },
+        EnumItem {
+            name: "uniform",
+            value: MESH_UNIFORM,
+            description: "n_theta x n_z uniform cells turning with the line of centres",
+        },
+        EnumItem {
+            name: "paper",
+            value: MESH_PAPER,
+            description: "n_theta x n_z uniform cells fixed in the bearing, first cell face at +X (the paper's mesh)",
+        },
+    ],
+};
+
 const E_ONLY: &[ValueRef] = &[E_X, E_Y];
 
 pub const VARIABLES: &[Variable] = &[
@@ -148,15 +175,34 @@ pub const VARIABLES: &[Variable] = &[
         "n_theta",
         N_THETA,
         30,
-        "Finite model: cells around the circumference",
+        "Finite model, mesh = uniform or paper: cells around the circumference",
     ),
-    integer_parameter("n_z", N_Z, 30, "Finite model: cells along the axis"),
+    integer_parameter(
+        "n_z",
+        N_Z,
+        30,
+        "Finite model, mesh = uniform or paper: cells along the axis",
+    ),
     enum_parameter(
         "cavitation",
         CAVITATION,
         &CAVITATION_TYPE,
         CAVITATION_REYNOLDS,
         "Finite model: cavitation treatment",
+    ),
+    enum_parameter(
+        "mesh",
+        MESH,
+        &MESH_TYPE,
+        MESH_ADAPTIVE,
+        "Finite model: cell layout (n_theta and n_z apply to uniform and paper only)",
+    ),
+    real_parameter(
+        "accuracy",
+        ACCURACY,
+        None,
+        0.01,
+        "Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1",
     ),
     input(
         "e_x",
@@ -276,10 +322,10 @@ eps and h_min (undefined at e = 0).</li>
 pub const INFO: ModelInfo = ModelInfo {
     model_name: "JournalBearing",
     model_identifier: "JournalBearing",
-    guid: "{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}",
+    guid: "{3f9c1b7a-2e64-4d58-b0a3-7c15e9d2f461}",
     description: "Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal's motion",
     units: &[&M, &M_PER_S, &RAD, &RAD_PER_S, &N, &N_PER_M, &N_S_PER_M, &PA, &PA_S, &W, &N_M],
-    enum_types: &[&FILM_MODEL, &QUADRATURE_TYPE, &CAVITATION_TYPE],
+    enum_types: &[&FILM_MODEL, &QUADRATURE_TYPE, &CAVITATION_TYPE, &MESH_TYPE],
     variables: VARIABLES,
     default_experiment: DefaultExperiment {
         start_time: 0.0,
