@@ -1,13 +1,92 @@
-//! Per-evaluation cost of the Finite (FVM) model at the paper's 30 × 30 mesh.
+//! Per-evaluation cost of the Finite (FVM) model.
 //!
 //! cold: a fresh model per call (no warm start, buffers allocated);
 //! warm: one model stepping along a slowly moving trajectory, as in a time series.
+//!
+//! `run5rev/*`: the states (e, v, ω) of the paper's slider-crank over 5 revolutions (a
+//! monolithic run with the Dynamic model, 1000 samples per revolution, about the spacing of the
+//! linearised co-simulation's steps), evaluated in order; the adaptive Finite model at its
+//! default accuracy beside the Dynamic model on the same states.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lubejoint::physics::{
     BearingGeometry, Cavitation, FilmModel, Finite, FiniteMesh, FiniteOptions, Kinematics,
 };
+use lubejoint::physics::{Film, FilmSpec, Quadrature};
+use lubejoint_cosim::study::{run_case, Case, CaseCoupling, ModelChoice};
 use std::hint::black_box;
+
+/// The bearing states of a 5-revolution monolithic run of the paper's mechanism at `l_over_d`.
+fn five_revolutions(l_over_d: f64) -> Vec<Kinematics> {
+    let mut case = Case::paper(ModelChoice::Dynamic, l_over_d);
+    case.coupling = CaseCoupling::Monolithic;
+    case.points_per_revolution = 1000;
+    let run = run_case(&case, &mut |_| {}).expect("the monolithic Dynamic run");
+    run.samples
+        .iter()
+        .map(|s| Kinematics {
+            eccentricity_m: s.e_m,
+            velocity_m_s: s.v_m_s,
+            omega_rad_s: s.omega_rad_s,
+        })
+        .collect()
+}
+
+fn bench_run(crit: &mut Criterion) {
+    for l_over_d in [0.2, 0.5, 1.0] {
+        let g = BearingGeometry::paper(l_over_d);
+        let path = five_revolutions(l_over_d);
+        let eps_max = path
+            .iter()
+            .map(|k| k.eccentricity_m.norm() / g.clearance_m)
+            .fold(0.0, f64::max);
+        println!(
+            "L/D {l_over_d}: {} states, eps up to {eps_max:.4}",
+            path.len()
+        );
+        let specs = [
+            (
+                "finite_adaptive",
+                FilmSpec::Finite(FiniteOptions::default()),
+            ),
+            (
+                "dynamic",
+                FilmSpec::Dynamic {
+                    quadrature: Quadrature::Exact,
+                },
+            ),
+        ];
+        for (name, spec) in specs {
+            crit.bench_function(
+                &format!("run5rev/ld{l_over_d}/{name}/warm_linearized"),
+                |b| {
+                    let mut film = Film::new(g, &spec).unwrap();
+                    let mut i = 0;
+                    b.iter(|| {
+                        i = (i + 1) % path.len();
+                        black_box(film.evaluate_linearized(&path[i]).unwrap())
+                    })
+                },
+            );
+            crit.bench_function(&format!("run5rev/ld{l_over_d}/{name}/warm"), |b| {
+                let mut film = Film::new(g, &spec).unwrap();
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) % path.len();
+                    black_box(film.evaluate(&path[i]).unwrap())
+                })
+            });
+            crit.bench_function(&format!("run5rev/ld{l_over_d}/{name}/cold"), |b| {
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) % path.len();
+                    let mut film = Film::new(g, &spec).unwrap();
+                    black_box(film.evaluate(&path[i]).unwrap())
+                })
+            });
+        }
+    }
+}
 
 /// Whirl at ε ≈ 0.6–0.8 with squeeze: 2000 points per revolution of the orbit.
 fn trajectory(g: &BearingGeometry) -> Vec<Kinematics> {
@@ -72,5 +151,5 @@ fn bench(crit: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench_run, bench);
 criterion_main!(benches);
