@@ -10,12 +10,9 @@
 //! fmi2FreeInstance. Every status is checked; the process exits with 2 on any surprise, so
 //! valgrind's own exit code (errors or leaks) is not masked.
 
-#[path = "../tests/common/raw.rs"]
-mod raw;
-
 use fmi::fmi2::binding::*;
 use fmi::traits::FmiImport;
-use raw::{status_name, RawFmu, Records};
+use lubejoint_cosim::raw_host::{status_name, RawFmu, Records};
 use std::ffi::CStr;
 use std::path::PathBuf;
 
@@ -220,7 +217,7 @@ fn lifecycle(fmu: &RawFmu) -> Check {
     let records = Records::default();
     let lib = &fmu.lib;
     let bearing = fmu.identifier == "JournalBearing";
-    let functions = raw::callbacks(&records);
+    let functions = lubejoint_cosim::raw_host::callbacks(&records);
     // SAFETY: valid strings and callbacks, `records` outlives every instance.
     let refused = unsafe {
         lib.fmi2Instantiate(
@@ -349,8 +346,7 @@ fn main() {
             .collect();
     }
     for path in &paths {
-        let fmu = RawFmu::load(path);
-        if let Err(message) = lifecycle(&fmu) {
+        if let Err(message) = RawFmu::load(path).and_then(|fmu| lifecycle(&fmu)) {
             eprintln!("fmu_lifecycle: {}: {message}", path.display());
             std::process::exit(2);
         }

@@ -14,36 +14,14 @@ use std::ffi::CStr;
 type Raw = RawFmu;
 
 fn raw() -> Option<Raw> {
-    Some(RawFmu::load(&fmu_path(FMU)?))
+    Some(RawFmu::load(&fmu_path(FMU)?).expect("JournalBearing.fmu loads"))
 }
 
-impl RawFmu {
-    fn instantiate_as(
-        &self,
-        records: &Records,
-        guid: &CStr,
-        kind: fmi2Type,
-        resources: Option<&CStr>,
-    ) -> fmi2Component {
-        let functions = callbacks(records);
-        unsafe {
-            self.lib.fmi2Instantiate(
-                c"raw".as_ptr(),
-                kind,
-                guid.as_ptr(),
-                resources.map_or(std::ptr::null(), CStr::as_ptr),
-                &functions,
-                0,
-                1,
-            )
-        }
-    }
-
-    fn cs(&self, records: &Records) -> fmi2Component {
-        let c = self.instantiate_as(records, &self.guid, fmi2Type_fmi2CoSimulation, None);
-        assert!(!c.is_null());
-        c
-    }
+/// A logging co-simulation instance that must be created.
+fn cs(raw: &Raw, records: &Records) -> fmi2Component {
+    let c = raw.instantiate_as(records, &raw.guid, fmi2Type_fmi2CoSimulation, None);
+    assert!(!c.is_null());
+    c
 }
 
 fn declared_categories(raw: &Raw) -> Vec<String> {
@@ -61,7 +39,7 @@ fn declared_categories(raw: &Raw) -> Vec<String> {
 fn log_messages_use_declared_categories_and_a_percent_s_format() {
     let Some(raw) = raw() else { return };
     let records = Records::default();
-    let c = raw.cs(&records);
+    let c = cs(&raw, &records);
     let d = vr(&raw.import, "D");
     unsafe {
         assert_eq!(raw.lib.fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Status_fmi2Error);
@@ -118,7 +96,7 @@ fn log_messages_use_declared_categories_and_a_percent_s_format() {
 fn debug_logging_is_switched_per_category() {
     let Some(raw) = raw() else { return };
     let records = Records::default();
-    let c = raw.cs(&records);
+    let c = cs(&raw, &records);
     unsafe {
         let off = [c"logStatusError".as_ptr(), c"logEvents".as_ptr()];
         assert_eq!(
@@ -247,7 +225,7 @@ fn null_and_foreign_pointers_are_errors_not_crashes() {
         assert_eq!(lib.fmi2Reset(null_c), fmi2Status_fmi2Error);
         lib.fmi2FreeInstance(null_c);
 
-        let c = raw.cs(&records);
+        let c = cs(&raw, &records);
         let mut value = 0.0;
         assert_eq!(
             lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),

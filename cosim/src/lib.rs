@@ -9,4 +9,5 @@
 //! modelDescription.xml.
 
 pub mod master;
+pub mod raw_host;
 pub mod study;

@@ -38,8 +38,8 @@ pub fn import() -> Option<Fmi2Import> {
 
 /// Both packaged FMUs with their binaries loaded for raw calls, or None (see [`fmu_path`]).
 pub fn raw_fmus() -> Option<[raw::RawFmu; 2]> {
-    let bearing = raw::RawFmu::load(&fmu_path(FMU)?);
-    let crank = raw::RawFmu::load(&fmu_path(CRANK_FMU)?);
+    let bearing = raw::RawFmu::load(&fmu_path(FMU)?).expect("JournalBearing.fmu loads");
+    let crank = raw::RawFmu::load(&fmu_path(CRANK_FMU)?).expect("SliderCrank.fmu loads");
     Some([bearing, crank])
 }
 
