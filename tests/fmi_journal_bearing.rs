@@ -2,9 +2,7 @@
 //!
 //! Run by `cargo xtask test` (which packages the FMU first). The state-machine, state and
 //! threading tests do not depend on the film models' numbers. The tests named `physics_*`
-//! compare with `lubejoint::physics` directly and need the real film models: against the
-//! placeholder models (which always return an error) they fail by design until the physics
-//! work is merged.
+//! compare the FMU's outputs with `lubejoint::physics` called directly.
 
 mod common;
 
@@ -415,8 +413,7 @@ fn configured(
     fmu
 }
 
-/// Every output equals the library's evaluate_linearized at the same inputs (needs the
-/// physics merge: the placeholders fail).
+/// Every output equals the library's evaluate_linearized at the same inputs.
 #[test]
 fn physics_outputs_equal_the_library() {
     let Some(import) = import() else { return };

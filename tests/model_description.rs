@@ -25,6 +25,24 @@ fn committed_model_descriptions_are_up_to_date() {
     }
 }
 
+/// docs/fmus.md carries each FMU's variable table between markers (`cargo xtask xml`).
+#[test]
+fn the_fmu_guide_lists_the_current_variables() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/fmus.md");
+    let guide = std::fs::read_to_string(path).expect("docs/fmus.md");
+    for entry in REGISTRY {
+        let id = entry.info.model_identifier;
+        let begin = format!("<!-- begin variables {id} -->\n");
+        let end = format!("<!-- end variables {id} -->");
+        let from = guide.find(&begin).unwrap_or_else(|| panic!("no {begin:?} in docs/fmus.md"));
+        let to = guide.find(&end).unwrap_or_else(|| panic!("no {end:?} in docs/fmus.md"));
+        assert!(
+            guide[from + begin.len()..to] == xml::variables_markdown(entry.info),
+            "the {id} table in docs/fmus.md is stale: run `cargo xtask xml`"
+        );
+    }
+}
+
 fn attr<'a>(node: roxmltree::Node<'a, 'a>, name: &str) -> Option<&'a str> {
     node.attribute(name)
 }

@@ -4,6 +4,7 @@
 //! fmu-metadata list                   model identifiers, one per line
 //! fmu-metadata xml  <modelIdentifier> modelDescription.xml
 //! fmu-metadata html <modelIdentifier> documentation/index.html
+//! fmu-metadata md   <modelIdentifier> the variable table as Markdown (docs/fmus.md)
 //! ```
 
 use lubejoint::fmi2::xml;
@@ -19,19 +20,19 @@ fn main() -> ExitCode {
                 println!("{}", entry.info.model_identifier);
             }
         }
-        [kind @ ("xml" | "html"), identifier] => {
+        [kind @ ("xml" | "html" | "md"), identifier] => {
             let Some(info) = find_by_identifier(identifier) else {
                 eprintln!("fmu-metadata: no FMU with modelIdentifier '{identifier}'");
                 return ExitCode::FAILURE;
             };
-            if *kind == "xml" {
-                print!("{}", xml::model_description(info));
-            } else {
-                print!("{}", xml::documentation(info));
+            match *kind {
+                "xml" => print!("{}", xml::model_description(info)),
+                "html" => print!("{}", xml::documentation(info)),
+                _ => print!("{}", xml::variables_markdown(info)),
             }
         }
         _ => {
-            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> | html <modelIdentifier>");
+            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> | html <modelIdentifier> | md <modelIdentifier>");
             return ExitCode::FAILURE;
         }
     }

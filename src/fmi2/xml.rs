@@ -262,39 +262,7 @@ pub fn documentation(info: &ModelInfo) -> String {
          <th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n",
     );
     for v in info.variables {
-        let (ty, unit, start) = match v.ty {
-            VarType::Real { unit, start } => (
-                "Real".to_string(),
-                unit.map_or("1", |u| u.name).to_string(),
-                start.map(real).unwrap_or_default(),
-            ),
-            VarType::Integer { start } => (
-                "Integer".into(),
-                String::new(),
-                start.map(|s| s.to_string()).unwrap_or_default(),
-            ),
-            VarType::Boolean { start } => (
-                "Boolean".into(),
-                String::new(),
-                start.map(|s| s.to_string()).unwrap_or_default(),
-            ),
-            VarType::Enumeration { declared, start } => {
-                let items: Vec<String> = declared
-                    .items
-                    .iter()
-                    .map(|i| format!("{} = {}", i.value, i.name))
-                    .collect();
-                let start = start
-                    .and_then(|s| declared.item(s))
-                    .map(|i| i.name.to_string())
-                    .unwrap_or_default();
-                (
-                    format!("Enumeration ({})", items.join(", ")),
-                    String::new(),
-                    start,
-                )
-            }
-        };
+        let (ty, unit, start) = type_unit_start(v);
         let _ = writeln!(
             out,
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
@@ -317,5 +285,65 @@ pub fn documentation(info: &ModelInfo) -> String {
         );
     }
     out.push_str("</ul>\n</body>\n</html>\n");
+    out
+}
+
+/// A variable's type (with an enumeration's items), unit and start value as documentation text.
+fn type_unit_start(v: &Variable) -> (String, String, String) {
+    match v.ty {
+        VarType::Real { unit, start } => (
+            "Real".to_string(),
+            unit.map_or("1", |u| u.name).to_string(),
+            start.map(real).unwrap_or_default(),
+        ),
+        VarType::Integer { start } => (
+            "Integer".into(),
+            String::new(),
+            start.map(|s| s.to_string()).unwrap_or_default(),
+        ),
+        VarType::Boolean { start } => (
+            "Boolean".into(),
+            String::new(),
+            start.map(|s| s.to_string()).unwrap_or_default(),
+        ),
+        VarType::Enumeration { declared, start } => {
+            let items: Vec<String> = declared
+                .items
+                .iter()
+                .map(|i| format!("{} = {}", i.value, i.name))
+                .collect();
+            let start = start
+                .and_then(|s| declared.item(s))
+                .map(|i| i.name.to_string())
+                .unwrap_or_default();
+            (
+                format!("Enumeration ({})", items.join(", ")),
+                String::new(),
+                start,
+            )
+        }
+    }
+}
+
+/// The variable table as Markdown, for docs/fmus.md (`cargo xtask xml` keeps it current).
+pub fn variables_markdown(info: &ModelInfo) -> String {
+    let cell = |text: &str| text.replace('|', "\\|");
+    let mut out = String::from(
+        "| name | vr | causality | type | unit | start | description |\n|---|---|---|---|---|---|---|\n",
+    );
+    for v in info.variables {
+        let (ty, unit, start) = type_unit_start(v);
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {} | {} | {} |",
+            v.name,
+            v.vr,
+            causality(v.causality),
+            cell(&ty),
+            cell(&unit),
+            cell(&start),
+            cell(v.description)
+        );
+    }
     out
 }

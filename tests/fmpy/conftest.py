@@ -62,7 +62,7 @@ def crank_fmu(fmu_dir):
 def cosim():
     """The Rust master's CLI (`cargo xtask test` sets LUBEJOINT_COSIM)."""
     return _required_file("LUBEJOINT_COSIM", ROOT / "target/release/cosim",
-                          "run `cargo build --release --bin cosim`")
+                          "run `cargo build --release -p lubejoint-cosim`")
 
 
 @dataclass

@@ -64,16 +64,35 @@ fn committed_xml(identifier: &str) -> PathBuf {
         .join(format!("{identifier}.xml"))
 }
 
-/// `cargo xtask xml`: rewrites the committed model descriptions from the code.
+/// `cargo xtask xml`: rewrites the committed model descriptions from the code, and the
+/// variable tables in docs/fmus.md.
 pub fn write_xml() -> Result {
     build_release()?;
+    let guide = root().join("docs/fmus.md");
+    let mut text = fs::read_to_string(&guide)
+        .map_err(|e| format!("cannot read {}: {e}", guide.display()))?;
     for identifier in model_identifiers()? {
         let path = committed_xml(&identifier);
         fs::write(&path, metadata(&["xml", &identifier])?)
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         eprintln!("xtask: wrote {}", path.display());
+        text = replace_generated(&text, &identifier, &metadata(&["md", &identifier])?)?;
     }
+    fs::write(&guide, text).map_err(|e| format!("cannot write {}: {e}", guide.display()))?;
+    eprintln!("xtask: updated the variable tables in {}", guide.display());
     Ok(())
+}
+
+/// Replaces what stands between `<!-- begin variables ID -->` and `<!-- end variables ID -->`
+/// (the markers tests/model_description.rs reads too).
+fn replace_generated(text: &str, identifier: &str, table: &str) -> Result<String> {
+    let begin = format!("<!-- begin variables {identifier} -->\n");
+    let end = format!("<!-- end variables {identifier} -->");
+    let (Some(from), Some(to)) = (text.find(&begin), text.find(&end)) else {
+        return Err(format!("docs/fmus.md lacks the markers {begin:?} … {end:?}"));
+    };
+    let from = from + begin.len();
+    Ok(format!("{}{table}{}", &text[..from], &text[to..]))
 }
 
 /// `cargo xtask fmu`: builds and zips every FMU; returns the archives.
