@@ -6,6 +6,7 @@ use std::f64::consts::TAU;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use super::errors::{Basis, Reading};
 use super::fidelity::{self, FidelityRow};
 use super::{errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 use crate::master::{CommunicationPoint, Coupling, MasterError};
@@ -188,8 +189,9 @@ fn write_outputs(
                 errors::global_errors_percent(
                     &run.result.samples,
                     &reference.result.samples,
-                    window.0,
-                    window.1,
+                    window,
+                    Reading::RmsRatio,
+                    Basis::CrankAngle,
                 )
             });
             let paper_row = paper::global_error_percent(run.model, ld);
@@ -216,8 +218,9 @@ fn write_outputs(
                 let e = errors::global_errors_percent(
                     &dynamic.result.samples,
                     &short.result.samples,
-                    window.0,
-                    window.1,
+                    window,
+                    Reading::RmsRatio,
+                    Basis::CrankAngle,
                 );
                 writeln!(report, "Table 8 (Dynamic against the FVM solution of the short-bearing equation, L/D = {key}):\n").unwrap();
                 writeln!(
