@@ -34,8 +34,12 @@ fn the_fmu_guide_lists_the_current_variables() {
         let id = entry.info.model_identifier;
         let begin = format!("<!-- begin variables {id} -->\n");
         let end = format!("<!-- end variables {id} -->");
-        let from = guide.find(&begin).unwrap_or_else(|| panic!("no {begin:?} in docs/fmus.md"));
-        let to = guide.find(&end).unwrap_or_else(|| panic!("no {end:?} in docs/fmus.md"));
+        let from = guide
+            .find(&begin)
+            .unwrap_or_else(|| panic!("no {begin:?} in docs/fmus.md"));
+        let to = guide
+            .find(&end)
+            .unwrap_or_else(|| panic!("no {end:?} in docs/fmus.md"));
         assert!(
             guide[from + begin.len()..to] == xml::variables_markdown(entry.info),
             "the {id} table in docs/fmus.md is stale: run `cargo xtask xml`"

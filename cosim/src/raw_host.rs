@@ -123,7 +123,14 @@ impl RawFmu {
 
     /// A co-simulation instance logging into `records`; NULL if the FMU refuses.
     pub fn instantiate(&self, name: &CStr, records: &Records, logging_on: bool) -> fmi2Component {
-        self.instantiate_with(name, records, &self.guid, fmi2Type_fmi2CoSimulation, None, logging_on)
+        self.instantiate_with(
+            name,
+            records,
+            &self.guid,
+            fmi2Type_fmi2CoSimulation,
+            None,
+            logging_on,
+        )
     }
 
     /// An instance named "raw" of `kind` with `guid` and an optional resource location, logging

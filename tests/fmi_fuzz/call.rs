@@ -5,7 +5,11 @@ use super::*;
 impl<'w> Exec<'w> {
     /// Makes the call; returns its status and what the reference allows (None for a call
     /// that returns nothing).
-    pub(crate) fn call(&mut self, op: &Op, live: bool) -> Result<Option<(fmi2Status, Allowed)>, String> {
+    pub(crate) fn call(
+        &mut self,
+        op: &Op,
+        live: bool,
+    ) -> Result<Option<(fmi2Status, Allowed)>, String> {
         let slot = op.slot();
         let c = self.component(slot);
         let lib = self.lib(slot);

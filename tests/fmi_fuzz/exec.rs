@@ -370,11 +370,9 @@ impl<'w> Exec<'w> {
         }
         check_log(instance, before, status)
     }
-
 }
 
 impl<'w> Exec<'w> {
-
     pub(crate) fn snap(&mut self, slot: Slot) -> &mut Snap {
         self.slots[slot].as_mut().unwrap().snap.as_mut().unwrap()
     }
@@ -873,7 +871,11 @@ impl Arrays {
     }
 
     /// (n, vr pointer, value pointer) for a fmi2GetXXX.
-    pub(crate) fn pointers_mut<T>(&self, vrs: &[u32], values: &mut [T]) -> (usize, *const u32, *mut T) {
+    pub(crate) fn pointers_mut<T>(
+        &self,
+        vrs: &[u32],
+        values: &mut [T],
+    ) -> (usize, *const u32, *mut T) {
         let (n, p_vr, _) = self.pointers(vrs, values);
         let p_values = if self.null_values {
             std::ptr::null_mut()

@@ -55,7 +55,6 @@ use std::ffi::{c_char, CString};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
-
 fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
     std::env::var(name)
         .ok()
@@ -68,7 +67,13 @@ fn random_call_sequences_follow_the_fmi2_state_machine() {
     let Some(fmus) = common::raw_fmus() else {
         return;
     };
-    let tables = [0, 1].map(|i| Table::parse(&fmus[i].model_description_xml().expect("readable modelDescription.xml")));
+    let tables = [0, 1].map(|i| {
+        Table::parse(
+            &fmus[i]
+                .model_description_xml()
+                .expect("readable modelDescription.xml"),
+        )
+    });
     let world = World { fmus, tables };
     let cases: u32 = env("LUBEJOINT_FUZZ_CASES", 10_000);
     let max_ops: usize = env("LUBEJOINT_FUZZ_OPS", 48);
@@ -157,7 +162,10 @@ fn every_bit_flip_of_a_serialized_state_is_refused_or_harmless() {
         .flat_map(|&(which, integers)| [0, 20].map(|steps| (which, integers, steps)));
     for (which, integers, steps) in cases {
         let fmu = &fmus[which];
-        let table = Table::parse(&fmu.model_description_xml().expect("readable modelDescription.xml"));
+        let table = Table::parse(
+            &fmu.model_description_xml()
+                .expect("readable modelDescription.xml"),
+        );
         let outputs: Vec<u32> = table
             .of(Ty::Real)
             .filter(|v| v.causality == Causality::Output)

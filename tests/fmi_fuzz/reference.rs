@@ -24,7 +24,8 @@ pub(crate) const NOT_FATAL: &[Phase] = &[
     Terminated,
     Error,
 ];
-pub(crate) const READABLE: &[Phase] = &[Initialization, StepComplete, StepFailed, Terminated, Error];
+pub(crate) const READABLE: &[Phase] =
+    &[Initialization, StepComplete, StepFailed, Terminated, Error];
 pub(crate) const WRITABLE: &[Phase] = &[Instantiated, Initialization, StepComplete];
 pub(crate) const STATUS_READABLE: &[Phase] = &[StepComplete, StepFailed, Terminated];
 

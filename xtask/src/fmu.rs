@@ -69,8 +69,8 @@ fn committed_xml(identifier: &str) -> PathBuf {
 pub fn write_xml() -> Result {
     build_release()?;
     let guide = root().join("docs/fmus.md");
-    let mut text = fs::read_to_string(&guide)
-        .map_err(|e| format!("cannot read {}: {e}", guide.display()))?;
+    let mut text =
+        fs::read_to_string(&guide).map_err(|e| format!("cannot read {}: {e}", guide.display()))?;
     for identifier in model_identifiers()? {
         let path = committed_xml(&identifier);
         fs::write(&path, metadata(&["xml", &identifier])?)
@@ -89,7 +89,9 @@ fn replace_generated(text: &str, identifier: &str, table: &str) -> Result<String
     let begin = format!("<!-- begin variables {identifier} -->\n");
     let end = format!("<!-- end variables {identifier} -->");
     let (Some(from), Some(to)) = (text.find(&begin), text.find(&end)) else {
-        return Err(format!("docs/fmus.md lacks the markers {begin:?} … {end:?}"));
+        return Err(format!(
+            "docs/fmus.md lacks the markers {begin:?} … {end:?}"
+        ));
     };
     let from = from + begin.len();
     Ok(format!("{}{table}{}", &text[..from], &text[to..]))
@@ -206,6 +208,15 @@ pub fn reproduce(extra: &[String]) -> Result {
 pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
     run(cargo()
         .current_dir(root())
-        .args(["run", "--release", "-p", "lubejoint-cosim", "--bin", "cosim", "--", subcommand])
+        .args([
+            "run",
+            "--release",
+            "-p",
+            "lubejoint-cosim",
+            "--bin",
+            "cosim",
+            "--",
+            subcommand,
+        ])
         .args(extra))
 }

@@ -57,9 +57,9 @@ pub fn relative_error(model: &[f64], reference: &[f64], reading: Reading) -> Opt
         Reading::RmsRatio => pairs.fold((0.0, 0.0), |(d, n), (m, r)| {
             (d + (m - r).powi(2), n + r * r)
         }),
-        Reading::AbsoluteSum => {
-            pairs.fold((0.0, 0.0), |(d, n), (m, r)| (d + (m - r).abs(), n + r.abs()))
-        }
+        Reading::AbsoluteSum => pairs.fold((0.0, 0.0), |(d, n), (m, r)| {
+            (d + (m - r).abs(), n + r.abs())
+        }),
     };
     (norm > 0.0).then(|| match reading {
         Reading::RmsRatio => (difference / norm).sqrt(),
@@ -99,7 +99,11 @@ fn at_time(run: &[CommunicationPoint], t_s: f64) -> Option<[f64; 4]> {
     if t_s < a.t_s - 1e-15 {
         return None;
     }
-    let w = if b.t_s > a.t_s { (t_s - a.t_s) / (b.t_s - a.t_s) } else { 0.0 };
+    let w = if b.t_s > a.t_s {
+        (t_s - a.t_s) / (b.t_s - a.t_s)
+    } else {
+        0.0
+    };
     let (sa, sb) = (signals(a), signals(b));
     Some(std::array::from_fn(|k| sa[k] + w * (sb[k] - sa[k])))
 }
@@ -261,9 +265,14 @@ mod tests {
         }
         // The same orbit at another speed: zero by crank angle, not by time.
         let faster = orbit_at_speed(1.0, 101.0);
-        let by_angle =
-            global_errors_percent(&faster, &reference, window, Reading::RmsRatio, Basis::CrankAngle)
-                .unwrap();
+        let by_angle = global_errors_percent(
+            &faster,
+            &reference,
+            window,
+            Reading::RmsRatio,
+            Basis::CrankAngle,
+        )
+        .unwrap();
         let by_time =
             global_errors_percent(&faster, &reference, window, Reading::RmsRatio, Basis::Time)
                 .unwrap();
