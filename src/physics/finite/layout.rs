@@ -2,8 +2,8 @@
 //! they turn with the line of centres, resolved once from the options when the model is built.
 //!
 //! `Adaptive` fixes the cell counts from the accuracy and L/D at construction and lets only the
-//! grading vary with ε (smoothly), so the force has no jumps along a trajectory. The θ cells sit
-//! at the Sommerfeld angles of ε itself (grading 1): in the mapped angle γ, tan(ψ/2) =
+//! grading vary with ε (smoothly), so the force has no jumps along a trajectory. The θ faces sit
+//! near the Sommerfeld angles of ε: with grading 1, in the mapped angle γ, tan(ψ/2) =
 //! √((1 + ε)/(1 − ε)) tan(γ/2), the short-bearing pressure sin ψ/(1 + ε cos ψ)³ dψ/dγ becomes
 //! the trigonometric polynomial sin γ (1 − ε cos γ)² / (1 − ε²)^{5/2}, and the long-bearing one
 //! is as tame, so a fixed number of γ cells resolves the peak about equally well at every ε.
