@@ -59,17 +59,22 @@ const THETA_ERROR: f64 = 9.2;
 /// θ grading of the adaptive mesh: the Sommerfeld angles of 0.95 ε (1 would leave a single
 /// cell over most of the divergent film at ε = 0.99; 0.95 measured best).
 const THETA_GRADING: f64 = 0.95;
+/// Bound on either adaptive count (far above what the accepted accuracies ask for).
+const MAX_CELLS: usize = 1024;
 
 /// The adaptive cell counts and gradings (tests/finite_accuracy.rs checks the errors they give).
 fn adaptive(accuracy: f64, l_over_d: f64) -> Layout {
     // Axial error ≈ z_error / n_z²: measured 0.38 (L/D 0.1), 1.15 (0.25), 1.74 (0.5),
     // 1.7 (1), 2.0 (2) with the grading below; this fit bounds it.
-    let z_error = 2.2 * l_over_d / (l_over_d + 0.15);
+    // (Written so that no L/D, however extreme, overflows.)
+    let z_error = 2.2 / (1.0 + 0.15 / l_over_d);
     // Short bearings keep the parabola-exact uniform cells; longer ones, whose pressure falls
     // from a plateau near the ends, grade toward the ends.
     let end_grading = (0.6 + 0.18 * l_over_d.log2()).clamp(0.0, 0.9);
-    let count =
-        |error: f64, min: usize| ((error / (SHARE * accuracy)).sqrt().ceil() as usize).max(min);
+    // At most √(9.2 / 3.5e-5) ≈ 513 cells for the smallest accepted accuracy.
+    let count = |error: f64, min: usize| {
+        ((error / (SHARE * accuracy)).sqrt().ceil() as usize).clamp(min, MAX_CELLS)
+    };
     Layout {
         n_theta: count(THETA_ERROR, 16),
         n_z: count(z_error, 6),
