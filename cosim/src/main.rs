@@ -6,9 +6,9 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use lubejoint_cosim::master::{write_csv, Coupling};
 use lubejoint::mechanism::{CrankDrive, GravityDirection};
 use lubejoint::physics::{Cavitation, Quadrature};
+use lubejoint_cosim::master::{write_csv, Coupling};
 use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
 
 #[derive(Parser)]

@@ -2339,16 +2339,9 @@ fn directional_expectation(
     if film == Film::No {
         return error;
     }
-    let name = |vr: u32| table.find(Ty::Real, vr).unwrap().name.as_str();
-    let centred = snap.real(table, "e_x") == 0.0 && snap.real(table, "e_y") == 0.0;
-    let derivable = unknowns.iter().all(|&vr| match name(vr) {
-        "F_x" | "F_y" => true,
-        "eps" | "h_min" => !centred,
-        _ => false,
-    });
-    match (film, derivable) {
-        (Film::Yes, true) => Allowed::only(OK),
-        (_, false) => error,
+    // Every output/input pair is answered wherever the film exists (docs/fmus.md).
+    match film {
+        Film::Yes => Allowed::only(OK),
         _ => Allowed::of(&[OK, ERROR_STATUS]),
     }
 }

@@ -45,9 +45,14 @@ pub fn pytest() -> (Counts, Result) {
 fn run_pytest() -> Result<(Counts, Result)> {
     let venv = venv()?;
     // The harness compares with the Rust master's CLI (cheap when already built).
-    run(cargo()
-        .current_dir(root())
-        .args(["build", "--release", "-p", "lubejoint-cosim", "--bin", "cosim"]))?;
+    run(cargo().current_dir(root()).args([
+        "build",
+        "--release",
+        "-p",
+        "lubejoint-cosim",
+        "--bin",
+        "cosim",
+    ]))?;
     let mut child = Command::new(venv.join("bin/python"))
         .current_dir(root())
         .args(["-m", "pytest", "tests/fmpy", "-p", "no:cacheprovider"])

@@ -86,8 +86,8 @@ impl Slave {
                 _ => {}
             }
         }
-        let enumeration_items = enumeration_items(&import.archive_path().join("modelDescription.xml"))
-            .map_err(fail)?;
+        let enumeration_items =
+            enumeration_items(&import.archive_path().join("modelDescription.xml")).map_err(fail)?;
         let instance = import
             .instantiate_cs(instance_name, false, true)
             .map_err(|e| match e {
@@ -288,17 +288,29 @@ fn enumeration_items(path: &Path) -> Result<HashMap<String, Vec<(String, i32)>>,
             continue;
         };
         let mut items = Vec::new();
-        for (position, item) in enumeration.children().filter(|n| element(n, "Item")).enumerate() {
+        for (position, item) in enumeration
+            .children()
+            .filter(|n| element(n, "Item"))
+            .enumerate()
+        {
             let value = match item.attribute("value") {
-                Some(v) => v.parse().map_err(|_| format!("enumeration item value '{v}'"))?,
+                Some(v) => v
+                    .parse()
+                    .map_err(|_| format!("enumeration item value '{v}'"))?,
                 None => position as i32 + 1,
             };
-            items.push((item.attribute("name").unwrap_or_default().to_string(), value));
+            items.push((
+                item.attribute("name").unwrap_or_default().to_string(),
+                value,
+            ));
         }
         types.insert(simple_type.attribute("name").unwrap_or_default(), items);
     }
     let mut variables = HashMap::new();
-    for variable in document.descendants().filter(|n| element(n, "ScalarVariable")) {
+    for variable in document
+        .descendants()
+        .filter(|n| element(n, "ScalarVariable"))
+    {
         let Some(declared) = variable
             .children()
             .find(|n| element(n, "Enumeration"))
@@ -307,7 +319,9 @@ fn enumeration_items(path: &Path) -> Result<HashMap<String, Vec<(String, i32)>>,
             continue;
         };
         let items = types.get(declared).ok_or_else(|| {
-            format!("enumeration type '{declared}' is used but not declared in modelDescription.xml")
+            format!(
+                "enumeration type '{declared}' is used but not declared in modelDescription.xml"
+            )
         })?;
         let name = variable.attribute("name").unwrap_or_default().to_string();
         variables.insert(name, items.clone());

@@ -145,7 +145,7 @@ impl CoSimModel for JournalBearing {
         }
     }
 
-    /// dF = -K de - C dv + (dF/domega) domega; d eps = e·de / (|e| c); d h_min = -c d eps.
+    /// Every output/input pair: exact or a central difference quotient (derivatives.rs).
     fn directional_derivative(
         &mut self,
         unknowns: &[ValueRef],
@@ -153,52 +153,7 @@ impl CoSimModel for JournalBearing {
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), String> {
-        let (_, coefficients) = self.linearized().map_err(Failure::message)?;
-        let clearance_m = self.parameters.clearance_m;
-        let mut de = [0.0; 2];
-        let mut dv = [0.0; 2];
-        let mut domega = 0.0;
-        for (&vr, &d) in knowns.iter().zip(seed) {
-            match vr {
-                E_X => de[0] += d,
-                E_Y => de[1] += d,
-                V_X => dv[0] += d,
-                V_Y => dv[1] += d,
-                _ => domega += d,
-            }
-        }
-        let (k, c, w) = (
-            coefficients.stiffness_n_m,
-            coefficients.damping_n_s_m,
-            coefficients.force_per_omega_n_s,
-        );
-        let df = |i: usize| {
-            -(k[(i, 0)] * de[0] + k[(i, 1)] * de[1]) - (c[(i, 0)] * dv[0] + c[(i, 1)] * dv[1])
-                + w[i] * domega
-        };
-        let e_norm = self.e_m[0].hypot(self.e_m[1]);
-        let deps = || {
-            if e_norm > 0.0 {
-                Ok((self.e_m[0] * de[0] + self.e_m[1] * de[1]) / (e_norm * clearance_m))
-            } else {
-                Err("eps = |e|/c is not differentiable at e = 0".to_string())
-            }
-        };
-        for (slot, &vr) in out.iter_mut().zip(unknowns) {
-            *slot = match vr {
-                F_X => df(0),
-                F_Y => df(1),
-                EPS => deps()?,
-                H_MIN => -clearance_m * deps()?,
-                _ => {
-                    let name = super::variable(vr).name;
-                    return Err(format!(
-                        "the derivative of {name} is not available (only F_x, F_y, eps, h_min)"
-                    ));
-                }
-            };
-        }
-        Ok(())
+        self.directional(unknowns, knowns, seed, out)
     }
 }
 

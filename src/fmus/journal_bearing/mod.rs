@@ -7,6 +7,7 @@
 //! reads only F does not pay for the linearisation.
 
 mod access;
+mod derivatives;
 pub mod variables;
 
 use crate::fmi2::{CoSimModel, ValueRef, VarType, Variable};

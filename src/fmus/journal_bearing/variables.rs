@@ -267,8 +267,10 @@ in fmi2DoStep; K and C only when one of them or a directional derivative is aske
 reading an output then returns fmi2Error; the log message names the value. Restore an earlier
 FMU state (fmi2SetFMUstate) to continue.</li>
 <li>Parameters are fixed; bad values are rejected by fmi2ExitInitializationMode with a message.</li>
-<li>fmi2GetDirectionalDerivative gives dF/de = -K, dF/dv = -C, dF/domega, and the derivatives of
-eps and h_min (undefined at e = 0).</li>
+<li>fmi2GetDirectionalDerivative answers every output/input pair of ModelStructure: exactly for
+F (dF/de = -K, dF/dv = -C, dF/domega), eps and h_min (0 at e = 0, where |e| has a corner), and by
+an internal central difference of the model for every other output. It never changes the cached
+outputs or the finite model's warm start.</li>
 </ul>
 <p>Reference: Daniel, Machado &amp; Cavalca, Mech. Mach. Theory 99 (2016) 19-36.</p>
 "#;

@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 /// Below this ε the tangential stiffness leaves out the term from the mesh turning with e:
 /// that term is a discretisation effect divided by |e| and would grow without bound as e → 0.
-const EPS_MESH_FOLLOWS: f64 = 1e-9;
+pub(crate) const EPS_MESH_FOLLOWS: f64 = 1e-9;
 
 /// Largest folded system accepted (envelope storage ≈ cells · (2m + 1) doubles).
 const MAX_ENVELOPE: usize = 100_000_000;
