@@ -1777,6 +1777,11 @@ impl<'w> Exec<'w> {
                             let snap = self.slots[slot].as_ref().unwrap().snap.as_ref().unwrap();
                             let u = &unknown_vrs[..n_u];
                             let k = &known_vrs[..n_k];
+                            if seeds[..n_k].iter().any(|s| !s.is_finite()) {
+                                // A non-finite seed is refused by name (if the call gets
+                                // that far: a bad reference is refused first).
+                                return error;
+                            }
                             directional_expectation(which, table, snap, u, k)
                         })
                     };

@@ -17,15 +17,20 @@ use crate::physics::{finite::EPS_MESH_FOLLOWS, FilmCoefficients};
 /// (1e-10) divided by δ stays at 1e-6 of the output: 1e-4 balances the three.
 const RELATIVE_STEP: f64 = 1e-4;
 
-/// The seed as a change of the five inputs (e_x, e_y, v_x, v_y, omega).
-fn input_change(knowns: &[ValueRef], seed: &[f64]) -> [f64; 5] {
+/// The seed as a change of the five inputs (e_x, e_y, v_x, v_y, omega); a non-finite seed
+/// has no meaningful product and is refused by name.
+fn input_change(knowns: &[ValueRef], seed: &[f64]) -> Result<[f64; 5], String> {
     let mut dx = [0.0; 5];
     for (&vr, &d) in knowns.iter().zip(seed) {
+        if !d.is_finite() {
+            let name = super::variable(vr).name;
+            return Err(format!("the seed of {name} is {d}: seeds must be finite"));
+        }
         if let Some(j) = INPUTS.iter().position(|&input| input == vr) {
             dx[j] += d;
         }
     }
-    dx
+    Ok(dx)
 }
 
 /// Angles are wrapped to [0, 2π): their difference is taken the short way round.
@@ -45,7 +50,7 @@ impl JournalBearing {
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), String> {
-        let dx = input_change(knowns, seed);
+        let dx = input_change(knowns, seed)?;
         let coefficients = self.coefficients_untouched()?;
         let mut quotients: Option<Vec<f64>> = None;
         for (i, (slot, &vr)) in out.iter_mut().zip(unknowns).enumerate() {
@@ -129,17 +134,21 @@ impl JournalBearing {
         let e_scale_m = clearance_m * (1.0 - eps);
         let v_scale_m_s = speed_m_s.max(clearance_m * omega_scale);
         let scales = [e_scale_m, e_scale_m, v_scale_m_s, v_scale_m_s, omega_scale];
-        let largest = dx
+        // The quotient is linear in the seed: take it along the seed divided by its largest
+        // component, so that a huge seed cannot overflow the step.
+        let size = dx.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
+        if size == 0.0 {
+            return Ok(vec![0.0; unknowns.len()]);
+        }
+        let direction = dx.map(|d| d / size);
+        let largest = direction
             .iter()
             .zip(scales)
             .map(|(d, scale)| d.abs() / scale)
             .fold(0.0, f64::max);
-        if largest == 0.0 {
-            return Ok(vec![0.0; unknowns.len()]);
-        }
         let t = RELATIVE_STEP / largest;
-        let plus = self.perturbed(unknowns, dx, t)?;
-        let minus = self.perturbed(unknowns, dx, -t)?;
+        let plus = self.perturbed(unknowns, &direction, t)?;
+        let minus = self.perturbed(unknowns, &direction, -t)?;
         Ok(unknowns
             .iter()
             .zip(plus.iter().zip(&minus))
@@ -150,7 +159,7 @@ impl JournalBearing {
                         .rem_euclid(std::f64::consts::TAU)
                         - std::f64::consts::PI;
                 }
-                difference / (2.0 * t)
+                difference / (2.0 * t) * size
             })
             .collect())
     }
