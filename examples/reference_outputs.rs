@@ -5,7 +5,8 @@
 //!
 //!     cargo run --release --example reference_outputs
 //!
-//! They come from the physics and mechanism code directly, without the FMI layer:
+//! They come from the physics and mechanism code directly, without the FMI layer (the READMEs
+//! beside them describe the scenarios for importers):
 //! * JournalBearing (default parameters: the paper's bearing at L/D = 0.5, dynamic model):
 //!   a journal spiralling out from ε = 0.05 to 0.9 while it whirls at 0.3·omega, its outputs
 //!   at every input row;

@@ -22,7 +22,7 @@ pub fn target_dir() -> PathBuf {
 
 /// The FMI 2.0 platform folder for this machine. FMI 2.0 has no name for 64-bit ARM Linux;
 /// importers (fmpy, rust-fmi) look in linux64 there too.
-fn platform() -> Result<&'static str> {
+pub fn platform() -> Result<&'static str> {
     match (std::env::consts::OS, std::env::consts::ARCH) {
         ("linux", "x86_64" | "aarch64") => Ok("linux64"),
         (os, arch) => Err(format!("packaging for {os}/{arch} is not supported")),

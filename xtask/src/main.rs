@@ -3,7 +3,9 @@
 //! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
-//! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
+//! * `cross-check` `fmu`, then an FMI Cross-Check vendor tree in `fmu-build/cross-check` with
+//!   FMPy's import results, checked by FMPy's `validate_vendor_repo`
+//! * `test`     `fmu`, `validate`, `cross-check`, `cargo test --release` with the FMU tests required to run,
 //!   then the fmpy harness (`tests/fmpy`, pytest in the venv), then `memcheck`; prints the
 //!   counts of each and their total
 //! * `fmpy`     `fmu`, then the fmpy harness alone
@@ -17,6 +19,7 @@
 //! (`fmu-metadata list`), so a new FMU in `lubejoint::fmus::REGISTRY` is packaged with no
 //! change here.
 
+mod cross_check;
 mod fmu;
 mod harness;
 mod memcheck;
@@ -68,8 +71,9 @@ impl std::fmt::Display for Counts {
 /// `cargo xtask test`: the Rust tests, then the fmpy harness even when they failed, so one
 /// run reports both, then the memory check.
 fn test(extra: &[String]) -> Result {
-    fmu::build_fmus()?;
+    let archives = fmu::build_fmus()?;
     validate::validate()?;
+    cross_check::cross_check(&archives)?;
     let (rust, rust_result) = fmu::cargo_test(extra);
     let (fmpy, fmpy_result) = harness::pytest();
     println!("total: {}", rust + fmpy);
@@ -83,13 +87,14 @@ fn main() -> ExitCode {
         Some("fmu") => fmu::build_fmus().map(|_| ()),
         Some("xml") => fmu::write_xml(),
         Some("validate") => validate::validate(),
+        Some("cross-check") => fmu::build_fmus().and_then(|a| cross_check::cross_check(&a)),
         Some("test") => test(&args[1..]),
         Some("fmpy") => fmu::build_fmus().and_then(|_| harness::pytest().1),
         Some("memcheck") => memcheck::memcheck(),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         Some("bench") => fmu::build_fmus().and_then(|_| fmu::cosim("bench", &args[1..])),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | test [cargo test args] | fmpy | memcheck | reproduce [cosim reproduce args] | bench [cosim bench args]"
+            "usage: cargo xtask fmu | xml | validate | cross-check | test [cargo test args] | fmpy | memcheck | reproduce [cosim reproduce args] | bench [cosim bench args]"
                 .into(),
         ),
     };
