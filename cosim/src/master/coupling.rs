@@ -134,6 +134,22 @@ pub struct CouplingStats {
     /// Trial steps (linearized) that ended with the journal past the clearance and were redone
     /// smaller.
     pub collapsed_trials: usize,
+    /// Trial steps (linearized) at whose end the bearing's outputs failed (a solve that did not
+    /// converge, |e|/c rounding to 1, fmi2Discard or fmi2Error from its fmi2GetReal); both FMU
+    /// states were restored and the step redone smaller.
+    pub failed_trials: usize,
+    /// Steps accepted at `min_step_s` although their force prediction failed the error test
+    /// (each is also logged as a warning): the coupling error there is not controlled.
+    pub forced_steps: usize,
+}
+
+/// How a trial step of the linearised coupling ended.
+enum Trial {
+    Completed(CrankOutputs, BearingOutputs),
+    /// The mechanism discarded the step or moved the journal past the clearance.
+    Collapsed,
+    /// The bearing could not give its outputs at the step's end.
+    Failed(MasterError),
 }
 
 pub(super) struct Coupler<'a> {
@@ -145,6 +161,10 @@ pub(super) struct Coupler<'a> {
     clearance_m: f64,
     last_force_increment: Vector2<f64>,
     pub stats: CouplingStats,
+    /// Fault injection for the tests: given (t, h) of a trial step, whether the bearing's
+    /// outputs at its end fail.
+    #[cfg(test)]
+    fault: Option<Box<dyn FnMut(f64, f64) -> bool>>,
 }
 
 impl<'a> Coupler<'a> {
@@ -168,6 +188,8 @@ impl<'a> Coupler<'a> {
                 smallest_step_s: f64::INFINITY,
                 ..Default::default()
             },
+            #[cfg(test)]
+            fault: None,
         })
     }
 
@@ -314,23 +336,21 @@ impl<'a> Coupler<'a> {
             if let (Some(refs), Some(d)) = (&omega_refs, d_force_d_omega) {
                 self.crank.set_reals(refs, &[d.x, d.y, kin.omega])?;
             }
-            let outcome = self.crank.do_step(t, h)?;
-            let trial = if outcome == StepOutcome::Completed {
-                let next_kin = self.crank_outputs()?;
-                // The trial step ran the journal into the wall (no film to ask the bearing
-                // about): a smaller step may not.
-                if next_kin.e.norm() >= self.clearance_m {
-                    self.stats.collapsed_trials += 1;
-                    None
-                } else {
-                    Some((next_kin, self.bearing_outputs(&next_kin)?))
+            let (next_kin, next_film) = match self.trial(t, h)? {
+                Trial::Completed(next_kin, next_film) => (next_kin, next_film),
+                Trial::Collapsed => {
+                    h = self.retry_smaller(&kin, t, h, min_step_s, None)?;
+                    continue;
                 }
-            } else {
-                None
-            };
-            let Some((next_kin, next_film)) = trial else {
-                h = self.retry_smaller(&kin, t, h, min_step_s)?;
-                continue;
+                Trial::Failed(failure) => {
+                    self.stats.failed_trials += 1;
+                    log::warn!(
+                        "t = {t:e} s: the bearing's outputs failed at the end of a trial step of \
+                         {h:e} s ({failure}); redoing it with a smaller step"
+                    );
+                    h = self.retry_smaller(&kin, t, h, min_step_s, Some(failure))?;
+                    continue;
+                }
             };
             let predicted = film.force
                 - film.stiffness * (next_kin.e - kin.e)
@@ -340,14 +360,21 @@ impl<'a> Coupler<'a> {
             let error = (next_film.force - predicted).norm() / scale;
             // The prediction error of a linearisation is second order in the step.
             let factor = (0.9 / error.max(1e-12).sqrt()).clamp(0.2, 2.0);
-            if error > 1.0 && h > min_step_s {
-                self.reject(&kin)?;
-                h = (h * factor).max(min_step_s);
-                continue;
+            if error > 1.0 {
+                if h > min_step_s {
+                    self.reject(&kin)?;
+                    h = (h * factor).max(min_step_s);
+                    continue;
+                }
+                self.stats.forced_steps += 1;
+                log::warn!(
+                    "t = {t:e} s: accepted a step of {h:e} s (the smallest allowed) whose force \
+                     prediction misses the tolerance {error:.3e} times"
+                );
             }
             if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
                 // fmi2Discard is the standard's request to redo the step: like a rejection.
-                h = self.retry_smaller(&kin, t, h, min_step_s)?;
+                h = self.retry_smaller(&kin, t, h, min_step_s, None)?;
                 continue;
             }
             self.note_step(h, &film, &next_film);
@@ -359,7 +386,9 @@ impl<'a> Coupler<'a> {
             kin = next_kin;
             film = next_film;
             record(Self::point(t, &kin, &film));
-            h = (h * factor).min(max_step_s);
+            // Never below min_step_s: a forced step's large error would otherwise shrink the
+            // next ones without bound (tests: 12 million steps down to 5e-11 s).
+            h = (h * factor).clamp(min_step_s, max_step_s);
         }
         Ok(())
     }
@@ -378,23 +407,74 @@ impl<'a> Coupler<'a> {
         Ok(Some(Vector2::new(d[0], d[1])))
     }
 
-    /// Undoes a discarded or collapsed trial step; the step to try next, or a film collapse
-    /// when it would fall below `min_step_s`.
+    /// The mechanism's trial step from `t_s` by `h_s` under the linearised force already
+    /// handed to it, and the bearing's outputs at its end.
+    fn trial(&mut self, t_s: f64, h_s: f64) -> Result<Trial, MasterError> {
+        if self.crank.do_step(t_s, h_s)? == StepOutcome::Discarded {
+            return Ok(Trial::Collapsed);
+        }
+        let next_kin = self.crank_outputs()?;
+        // The trial step ran the journal into the wall (no film to ask the bearing about): a
+        // smaller step may not.
+        if next_kin.e.norm() >= self.clearance_m {
+            self.stats.collapsed_trials += 1;
+            return Ok(Trial::Collapsed);
+        }
+        #[cfg(test)]
+        let next_kin_for_bearing = self.injected(t_s, h_s, next_kin);
+        #[cfg(not(test))]
+        let next_kin_for_bearing = next_kin;
+        // Whatever the bearing answers here concerns a trial that can be undone.
+        Ok(match self.bearing_outputs(&next_kin_for_bearing) {
+            Ok(next_film) => Trial::Completed(next_kin, next_film),
+            Err(failure) => Trial::Failed(failure),
+        })
+    }
+
+    /// Fault injection: the journal handed to the bearing sits exactly at the clearance, so
+    /// the real bearing FMU refuses its outputs as when |e|/c rounds to 1.
+    #[cfg(test)]
+    fn injected(&mut self, t_s: f64, h_s: f64, kin: CrankOutputs) -> CrankOutputs {
+        let Some(fault) = self.fault.as_mut() else {
+            return kin;
+        };
+        if !fault(t_s, h_s) {
+            return kin;
+        }
+        let direction = kin.e.try_normalize(0.0).unwrap_or(Vector2::x());
+        CrankOutputs {
+            e: direction * self.clearance_m * (1.0 + 1e-12),
+            ..kin
+        }
+    }
+
+    /// Undoes a failed trial step; the step to try next, or, when it would fall below
+    /// `min_step_s`, the reason to give up: the bearing's last `failure`, or a film collapse.
     fn retry_smaller(
         &mut self,
         kin: &CrankOutputs,
         t_s: f64,
         h_s: f64,
         min_step_s: f64,
+        failure: Option<MasterError>,
     ) -> Result<f64, MasterError> {
         self.reject(kin)?;
         let h = 0.25 * h_s;
         if h < min_step_s {
-            return Err(self.collapse(t_s, kin, LINEARIZED_ADVICE));
+            return Err(match failure {
+                Some(failure) => MasterError::TrialFailed {
+                    t_s,
+                    min_step_s,
+                    reason: failure.to_string(),
+                },
+                None => self.collapse(t_s, kin, LINEARIZED_ADVICE),
+            });
         }
         Ok(h)
     }
 
+    /// Restores both FMUs to the step's start (also out of fmi2Error: FMI 2.0 allows
+    /// fmi2SetFMUstate there) and gives the bearing the start's inputs again.
     fn reject(&mut self, kin: &CrankOutputs) -> Result<(), MasterError> {
         self.stats.rejected_steps += 1;
         self.crank.restore_state()?;
@@ -404,3 +484,7 @@ impl<'a> Coupler<'a> {
         self.bearing.set_reals(&self.wiring.bearing_in, &inputs)
     }
 }
+
+#[cfg(test)]
+#[path = "coupling_tests.rs"]
+mod tests;

@@ -40,6 +40,15 @@ pub enum MasterError {
         /// What the user can change: it depends on the coupling that failed.
         advice: &'static str,
     },
+    #[error(
+        "the bearing's outputs failed at the end of every trial step from t = {t_s:.9} s down to \
+         the smallest communication step min_step_s = {min_step_s:e} s; the last failure: {reason}"
+    )]
+    TrialFailed {
+        t_s: f64,
+        min_step_s: f64,
+        reason: String,
+    },
     #[error("invalid setting {name} = {value}: {reason}")]
     InvalidSetting {
         name: &'static str,
