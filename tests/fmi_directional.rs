@@ -28,7 +28,7 @@ struct Structure {
 }
 
 fn structure(fmu: &RawFmu) -> Structure {
-    let text = fmu.model_description_xml();
+    let text = fmu.model_description_xml().expect("modelDescription.xml");
     let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
     let variables: Vec<_> = doc
         .descendants()
@@ -205,7 +205,8 @@ struct Tally {
 
 #[test]
 fn every_declared_pair_of_every_model_matches_central_differences() {
-    let Some(fmu) = fmu_path(FMU).map(|p| RawFmu::load(&p)) else {
+    let Some(fmu) = fmu_path(FMU).map(|p| RawFmu::load(&p).expect("JournalBearing.fmu loads"))
+    else {
         return;
     };
     let s = structure(&fmu);

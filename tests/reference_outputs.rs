@@ -151,7 +151,8 @@ impl Deviation {
 
 #[test]
 fn journal_bearing_reproduces_its_reference() {
-    let Some(fmu) = fmu_path(FMU).map(|p| RawFmu::load(&p)) else {
+    let Some(fmu) = fmu_path(FMU).map(|p| RawFmu::load(&p).expect("JournalBearing.fmu loads"))
+    else {
         return;
     };
     let inputs = Table::read(FMU, "_in.csv");
@@ -259,7 +260,8 @@ fn journal_bearing_reference_matches_the_short_bearing_definition() {
 
 #[test]
 fn slider_crank_reproduces_its_reference() {
-    let Some(fmu) = fmu_path(CRANK_FMU).map(|p| RawFmu::load(&p)) else {
+    let Some(fmu) = fmu_path(CRANK_FMU).map(|p| RawFmu::load(&p).expect("SliderCrank.fmu loads"))
+    else {
         return;
     };
     let inputs = Table::read(CRANK_FMU, "_in.csv");
@@ -273,6 +275,7 @@ fn slider_crank_reproduces_its_reference() {
     );
     let declared = fmu
         .model_description_xml()
+        .expect("modelDescription.xml")
         .matches("causality=\"input\"")
         .count();
     assert_eq!(in_vrs.len(), declared, "every input");
