@@ -149,41 +149,73 @@ impl Deviation {
     }
 }
 
-#[test]
-fn journal_bearing_reproduces_its_reference() {
-    let Some(fmu) = fmu_path(FMU).map(|p| RawFmu::load(&p).expect("JournalBearing.fmu loads"))
-    else {
-        return;
-    };
-    let inputs = Table::read(FMU, "_in.csv");
-    let reference = Table::read(FMU, "_ref.csv");
+/// Linear interpolation of the table's columns at `t_s` (the cross-check rule for inputs).
+fn interpolate(table: &Table, t_s: f64) -> Vec<f64> {
+    let rows = &table.rows;
+    let i = rows
+        .partition_point(|r| r[0] <= t_s)
+        .clamp(1, rows.len() - 1);
+    let (a, b) = (&rows[i - 1], &rows[i]);
+    let w = ((t_s - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0);
+    a[1..]
+        .iter()
+        .zip(&b[1..])
+        .map(|(x, y)| x + w * (y - x))
+        .collect()
+}
+
+/// Replays `<model>_in.csv` into the packaged FMU (default parameters) as an importer does
+/// (the inputs of each reference time set, then the step to it) and returns how far its
+/// outputs deviate from `<model>_ref.csv`; None when the FMU has not been built.
+fn replay(model: &str) -> Option<(Vec<String>, Deviation)> {
+    let fmu = RawFmu::load(&fmu_path(model)?).expect("the FMU loads");
+    let inputs = Table::read(model, "_in.csv");
+    let reference = Table::read(model, "_ref.csv");
     assert!(reference.names.len() <= 10, "the cross-check's limit");
     let input_names: Vec<&str> = inputs.names.iter().map(String::as_str).collect();
-    assert_eq!(input_names, INPUTS, "every input");
     let output_names: Vec<&str> = reference.names.iter().map(String::as_str).collect();
     let (in_vrs, out_vrs) = (
         vrs(&fmu.import, &input_names),
         vrs(&fmu.import, &output_names),
     );
+    let declared = fmu
+        .model_description_xml()
+        .expect("modelDescription.xml")
+        .matches("causality=\"input\"")
+        .count();
+    assert_eq!(in_vrs.len(), declared, "{model}_in.csv has every input");
+    assert_eq!(
+        reference.rows.last().unwrap()[0],
+        option(model, "StopTime"),
+        "the reference ends at StopTime"
+    );
     let records = Records::default();
     let c = initialized(&fmu, &records);
     let mut deviation = Deviation::new(&reference);
     let mut previous_t = 0.0;
-    for (row, reference_row) in inputs.rows.iter().zip(&reference.rows) {
-        assert_eq!(row[0], reference_row[0], "the same times");
-        set(&fmu, c, &in_vrs, &row[1..]);
-        if row[0] > previous_t {
+    for reference_row in &reference.rows {
+        let t = reference_row[0];
+        set(&fmu, c, &in_vrs, &interpolate(&inputs, t));
+        if t > previous_t {
             // SAFETY: a live instance.
-            let status = unsafe { fmu.lib.fmi2DoStep(c, previous_t, row[0] - previous_t, 1) };
-            assert_eq!(status, fmi2Status_fmi2OK);
-            previous_t = row[0];
+            let status = unsafe { fmu.lib.fmi2DoStep(c, previous_t, t - previous_t, 1) };
+            assert_eq!(status, fmi2Status_fmi2OK, "{model} at t = {previous_t}");
+            previous_t = t;
         }
         deviation.add(&get(&fmu, c, &out_vrs), reference_row);
     }
     // SAFETY: a live instance.
     unsafe { fmu.lib.fmi2FreeInstance(c) };
+    Some((reference.names, deviation))
+}
+
+#[test]
+fn journal_bearing_reproduces_its_reference() {
+    let Some((names, deviation)) = replay(FMU) else {
+        return;
+    };
     // The FMU runs the same model code: only rounding may differ.
-    deviation.check(FMU, &reference.names, 1e-12);
+    deviation.check(FMU, &names, 1e-12);
 }
 
 /// The short-bearing force of the dynamic model from its definition: the pressure
@@ -260,51 +292,13 @@ fn journal_bearing_reference_matches_the_short_bearing_definition() {
 
 #[test]
 fn slider_crank_reproduces_its_reference() {
-    let Some(fmu) = fmu_path(CRANK_FMU).map(|p| RawFmu::load(&p).expect("SliderCrank.fmu loads"))
-    else {
+    let Some((names, deviation)) = replay(CRANK_FMU) else {
         return;
     };
-    let inputs = Table::read(CRANK_FMU, "_in.csv");
-    let reference = Table::read(CRANK_FMU, "_ref.csv");
-    assert!(reference.names.len() <= 10, "the cross-check's limit");
-    let input_names: Vec<&str> = inputs.names.iter().map(String::as_str).collect();
-    let output_names: Vec<&str> = reference.names.iter().map(String::as_str).collect();
-    let (in_vrs, out_vrs) = (
-        vrs(&fmu.import, &input_names),
-        vrs(&fmu.import, &output_names),
-    );
-    let declared = fmu
-        .model_description_xml()
-        .expect("modelDescription.xml")
-        .matches("causality=\"input\"")
-        .count();
-    assert_eq!(in_vrs.len(), declared, "every input");
-    // The inputs are constant: the two rows agree.
-    assert_eq!(
-        inputs.rows.first().unwrap()[1..],
-        inputs.rows.last().unwrap()[1..]
-    );
-    let records = Records::default();
-    let c = initialized(&fmu, &records);
-    set(&fmu, c, &in_vrs, &inputs.rows[0][1..]);
-    let mut deviation = Deviation::new(&reference);
-    let mut previous_t = 0.0;
-    for reference_row in &reference.rows {
-        let t = reference_row[0];
-        if t > previous_t {
-            // SAFETY: a live instance.
-            let status = unsafe { fmu.lib.fmi2DoStep(c, previous_t, t - previous_t, 1) };
-            assert_eq!(status, fmi2Status_fmi2OK);
-            previous_t = t;
-        }
-        deviation.add(&get(&fmu, c, &out_vrs), reference_row);
-    }
-    // SAFETY: a live instance.
-    unsafe { fmu.lib.fmi2FreeInstance(c) };
-    assert_eq!(previous_t, option(CRANK_FMU, "StopTime"));
     // The FMU integrates at its default tolerance (rtol 1e-6), the reference at 1e-10: over
-    // 500 communication steps the global error stays below 1e-4 of each signal's range.
-    deviation.check(CRANK_FMU, &reference.names, 1e-4);
+    // 500 communication steps the global error stays below 1e-4 of each signal's range
+    // (measured: at most 2e-5, in the mechanical energy, whose range is small).
+    deviation.check(CRANK_FMU, &names, 1e-4);
 }
 
 #[test]

@@ -153,7 +153,8 @@ impl CoSimModel for JournalBearing {
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), String> {
-        self.directional(unknowns, knowns, seed, out)
+        let dx = super::derivatives::input_change(knowns, seed)?;
+        self.directional(unknowns, &dx, out)
     }
 }
 

@@ -19,7 +19,7 @@ const RELATIVE_STEP: f64 = 1e-4;
 
 /// The seed as a change of the five inputs (e_x, e_y, v_x, v_y, omega); a non-finite seed
 /// has no meaningful product and is refused by name.
-fn input_change(knowns: &[ValueRef], seed: &[f64]) -> Result<[f64; 5], String> {
+pub(super) fn input_change(knowns: &[ValueRef], seed: &[f64]) -> Result<[f64; 5], String> {
     let mut dx = [0.0; 5];
     for (&vr, &d) in knowns.iter().zip(seed) {
         if !d.is_finite() {
@@ -42,23 +42,22 @@ fn is_angle(vr: ValueRef) -> bool {
 }
 
 impl JournalBearing {
-    /// `out[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]` at the current inputs.
+    /// `out[i]` = the change of `unknowns[i]` for the input change `dx` (to first order) at
+    /// the current inputs.
     pub(super) fn directional(
         &mut self,
         unknowns: &[ValueRef],
-        knowns: &[ValueRef],
-        seed: &[f64],
+        dx: &[f64; 5],
         out: &mut [f64],
     ) -> Result<(), String> {
-        let dx = input_change(knowns, seed)?;
         let coefficients = self.coefficients_untouched()?;
         let mut quotients: Option<Vec<f64>> = None;
         for (i, (slot, &vr)) in out.iter_mut().zip(unknowns).enumerate() {
-            *slot = match self.exact(vr, &dx, &coefficients) {
+            *slot = match self.exact(vr, dx, &coefficients) {
                 Some(value) => value,
                 None => {
                     if quotients.is_none() {
-                        quotients = Some(self.difference_quotient(unknowns, &dx)?);
+                        quotients = Some(self.difference_quotient(unknowns, dx)?);
                     }
                     quotients.as_ref().expect("just computed")[i]
                 }
