@@ -233,3 +233,46 @@ def test_directional_derivatives_are_minus_k_and_c(bearing):
         np.testing.assert_allclose(d_dv, -damping[:, j], rtol=1e-6)
     fmu.terminate()
     fmu.freeInstance()
+
+
+@pytest.mark.parametrize("model, quadrature, cavitation", [
+    ("sommerfeld", "exact", "reynolds"), ("gumbel", "exact", "reynolds"),
+    ("dynamic", "exact", "reynolds"), ("dynamic", "rectangle", "reynolds"),
+    ("finite", "exact", "reynolds"), ("finite", "exact", "clip"),
+])
+def test_the_whole_output_jacobian_is_answered(bearing, model, quadrature, cavitation):
+    """What a generic master does: fmpy asks fmi2GetDirectionalDerivative for every output
+    and input of ModelStructure. Every call answers fmi2OK with finite numbers, zero for the
+    pairs ModelStructure leaves out, dF = -K de - C dv (K, C read with fmi2GetReal), dF/domega
+    within 1e-5 of a central difference of F, and the outputs read afterwards are unchanged."""
+    slave = bearing.instance("jacobian")
+    slave.initialize(model=model, quadrature=quadrature, cavitation=cavitation)
+    slave.set(e_x=9e-6, e_y=-7e-6, v_x=2e-3, v_y=-1e-3, omega=180.0)
+    fmu, description = slave.fmu, bearing.description
+    inputs = [v for v in description.modelVariables if v.causality == "input"]
+    outputs = [u.variable for u in description.outputs]
+    declared = {u.variable.name: {d.name for d in u.dependencies} for u in description.outputs}
+    output_vrs = [v.valueReference for v in outputs]
+    before = fmu.getReal(output_vrs)
+    jacobian = np.array([fmu.getDirectionalDerivative(output_vrs, [i.valueReference], [1.0])
+                         for i in inputs]).T
+    assert np.all(np.isfinite(jacobian))
+    assert fmu.getReal(output_vrs) == before
+    for row, variable in zip(jacobian, outputs):
+        for value, known in zip(row, inputs):
+            if known.name not in declared[variable.name]:
+                assert value == 0.0, (variable.name, known.name)
+    k = np.array(slave.get("K_xx", "K_xy", "K_yx", "K_yy")).reshape(2, 2)
+    c = np.array(slave.get("C_xx", "C_xy", "C_yx", "C_yy")).reshape(2, 2)
+    names = [v.name for v in outputs]
+    force = jacobian[[names.index("F_x"), names.index("F_y")]]
+    np.testing.assert_allclose(force[:, :2], -k, rtol=1e-12)
+    np.testing.assert_allclose(force[:, 2:4], -c, rtol=1e-12)
+    h = 1e-3
+    forces = []
+    for omega in (180.0 + h, 180.0 - h):
+        slave.set(omega=omega)
+        forces.append(np.array(slave.get("F_x", "F_y")))
+    np.testing.assert_allclose(force[:, 4], (forces[0] - forces[1]) / (2 * h), rtol=1e-5)
+    fmu.terminate()
+    fmu.freeInstance()

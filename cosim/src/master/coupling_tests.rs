@@ -124,8 +124,8 @@ fn failed_bearing_outputs_in_trial_steps_are_redone_smaller() {
         .map(|w| w[1].t_s - w[0].t_s)
         .collect();
     assert!(!window.is_empty() && window.iter().all(|&h| h <= 1e-6 * (1.0 + 1e-9)));
-    // Both runs are error-controlled solutions of the same problem: the end states agree
-    // within the coupling tolerance (rtol 1e-3 on the force; measured ~1e-6 in q).
+    // Both runs are error-controlled solutions of the same problem (rtol 1e-3 on the force):
+    // later on they agree to well within that.
     let t = 6e-3;
     let (a, b) = (at(&clean.points, t), at(&faulty.points, t));
     assert!((a[0] - b[0]).abs() <= 1e-4 * a[0], "q {a:?} vs {b:?}");
@@ -161,7 +161,7 @@ fn a_persistent_bearing_failure_ends_the_run_at_min_step_with_its_reason() {
         text.contains("min_step_s") && text.contains("1e-12"),
         "{text}"
     );
-    // Every halving of the step by 4 from the last accepted one down to 1e-12 was tried.
+    // Each quarter of the step, from the last accepted one down to 1e-12 s, was tried.
     assert!(run.stats.failed_trials >= 10, "{:?}", run.stats);
 }
 
