@@ -431,8 +431,9 @@ impl<'a> Coupler<'a> {
         })
     }
 
-    /// Fault injection: the journal handed to the bearing sits exactly at the clearance, so
-    /// the real bearing FMU refuses its outputs as when |e|/c rounds to 1.
+    /// Fault injection: the journal handed to the bearing sits at the clearance (1e-12 beyond
+    /// it, so that |e|/c >= 1 whatever the rounding), and the real bearing FMU refuses its
+    /// outputs as when |e|/c rounds to 1.
     #[cfg(test)]
     fn injected(&mut self, t_s: f64, h_s: f64, kin: CrankOutputs) -> CrankOutputs {
         let Some(fault) = self.fault.as_mut() else {
@@ -448,8 +449,9 @@ impl<'a> Coupler<'a> {
         }
     }
 
-    /// Undoes a failed trial step; the step to try next, or, when it would fall below
-    /// `min_step_s`, the reason to give up: the bearing's last `failure`, or a film collapse.
+    /// Undoes a failed trial step; the step to try next (4× shorter, at least `min_step_s`),
+    /// or, when the failed step was already `min_step_s`, the reason to give up: the bearing's
+    /// last `failure`, or a film collapse.
     fn retry_smaller(
         &mut self,
         kin: &CrankOutputs,
@@ -459,8 +461,7 @@ impl<'a> Coupler<'a> {
         failure: Option<MasterError>,
     ) -> Result<f64, MasterError> {
         self.reject(kin)?;
-        let h = 0.25 * h_s;
-        if h < min_step_s {
+        if h_s <= min_step_s {
             return Err(match failure {
                 Some(failure) => MasterError::TrialFailed {
                     t_s,
@@ -470,7 +471,7 @@ impl<'a> Coupler<'a> {
                 None => self.collapse(t_s, kin, LINEARIZED_ADVICE),
             });
         }
-        Ok(h)
+        Ok((0.25 * h_s).max(min_step_s))
     }
 
     /// Restores both FMUs to the step's start (also out of fmi2Error: FMI 2.0 allows
