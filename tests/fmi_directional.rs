@@ -22,6 +22,8 @@ use fmi::fmi2::binding::*;
 struct Structure {
     inputs: Vec<(String, u32)>,
     outputs: Vec<(String, u32)>,
+    /// Whether each output is an angle (unit rad): differenced the short way round.
+    angle: Vec<bool>,
     /// `depends[i][j]`: output i is declared to depend on input j.
     depends: Vec<Vec<bool>>,
     enums: Vec<(String, String, i32)>,
@@ -44,6 +46,7 @@ fn structure(fmu: &RawFmu) -> Structure {
         .map(named)
         .collect();
     let mut outputs = Vec::new();
+    let mut angle = Vec::new();
     let mut depends = Vec::new();
     let listed = doc
         .descendants()
@@ -51,7 +54,13 @@ fn structure(fmu: &RawFmu) -> Structure {
         .expect("ModelStructure/Outputs");
     for unknown in listed.children().filter(|n| n.has_tag_name("Unknown")) {
         let index: usize = unknown.attribute("index").unwrap().parse().unwrap();
-        let output = named(&variables[index - 1]);
+        let variable = &variables[index - 1];
+        let output = named(variable);
+        angle.push(
+            variable
+                .children()
+                .any(|n| n.has_tag_name("Real") && n.attribute("unit") == Some("rad")),
+        );
         let on: Vec<usize> = unknown
             .attribute("dependencies")
             .expect("dependencies declared")
@@ -83,6 +92,7 @@ fn structure(fmu: &RawFmu) -> Structure {
     Structure {
         inputs,
         outputs,
+        angle,
         depends,
         enums,
     }
@@ -215,11 +225,12 @@ fn every_declared_pair_of_every_model_matches_central_differences() {
         s.outputs.len() >= 17,
         "every output listed in ModelStructure"
     );
-    let angle: Vec<bool> = s
-        .outputs
-        .iter()
-        .map(|(name, _)| name.starts_with("theta_"))
-        .collect();
+    let angle = &s.angle;
+    assert_eq!(
+        angle.iter().filter(|&&a| a).count(),
+        2,
+        "theta_1 and theta_2"
+    );
     let configurations = [
         ("sommerfeld", "exact", "reynolds"),
         ("gumbel", "exact", "reynolds"),
