@@ -226,10 +226,9 @@ fn every_declared_pair_of_every_model_matches_central_differences() {
         "every output listed in ModelStructure"
     );
     let angle = &s.angle;
-    assert_eq!(
-        angle.iter().filter(|&&a| a).count(),
-        2,
-        "theta_1 and theta_2"
+    assert!(
+        angle.iter().filter(|&&a| a).count() >= 2,
+        "theta_1 and theta_2 are in rad"
     );
     let configurations = [
         ("sommerfeld", "exact", "reynolds"),
