@@ -5,9 +5,9 @@
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `cross-check` `fmu`, then an FMI Cross-Check vendor tree in `fmu-build/cross-check` with
 //!   FMPy's import results, checked by FMPy's `validate_vendor_repo`
-//! * `test`     `fmu`, `validate`, `cross-check`, `cargo test --release` with the FMU tests required to run,
-//!   then the fmpy harness (`tests/fmpy`, pytest in the venv), then `memcheck`; prints the
-//!   counts of each and their total
+//! * `test`     `fmu`, `validate`, `cross-check`, `cargo test --release` with the FMU tests
+//!   required to run, then the fmpy harness (`tests/fmpy`, pytest in the venv), then
+//!   `memcheck`; prints the counts of each and their total
 //! * `fmpy`     `fmu`, then the fmpy harness alone
 //! * `memcheck` a full life cycle of every FMU under valgrind memcheck (no error, no leak)
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
