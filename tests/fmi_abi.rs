@@ -208,31 +208,87 @@ fn instantiate_checks_guid_type_and_arguments() {
     }
 }
 
+/// Every spelling of a local resource location reaches the FMU as the same directory, with no
+/// warning; the directory's name has a space and non-ASCII letters, written raw and %-escaped.
+/// The expected path is the one the URI names by RFC 8089 (empty authority or `localhost` is
+/// this machine; `file:////p` is `file:///` + `/p`, the spelling OMSimulator passes) and RFC
+/// 3986 section 2.1 (%XX is the byte 0xXX; `é` is UTF-8 C3 A9). The FMU reports the directory
+/// it took in its "instantiated" event; a remote host or another scheme is the only warning.
 #[test]
 fn resource_locations_in_every_local_spelling_are_accepted() {
     let Some(raw) = raw() else { return };
-    let records = Records::default();
-    let spellings = [
-        c"file:///tmp/res",
-        c"file:/tmp/res",
-        c"file://localhost/tmp/res",
-        c"http://host/x",
+    let dir = tempfile::tempdir().unwrap();
+    let resources = dir.path().join("my fmü").join("résources");
+    std::fs::create_dir_all(&resources).unwrap();
+    let plain = resources.to_str().unwrap().to_owned();
+    let escaped = plain
+        .replace(' ', "%20")
+        .replace('ü', "%C3%BC")
+        .replace('é', "%c3%a9");
+    let local = [
+        format!("file://{escaped}"),
+        format!("file:{escaped}"),
+        format!("file:///{escaped}"),
+        format!("file://localhost{escaped}"),
+        format!("file://{plain}"),
+        format!("file:{plain}"),
+        format!("file:///{plain}"),
     ];
-    for location in spellings.iter().map(|s| Some(*s)).chain([None]) {
-        let c = raw.instantiate_as(&records, &raw.guid, fmi2Type_fmi2CoSimulation, location);
-        assert!(!c.is_null(), "{location:?}");
-        unsafe { raw.lib.fmi2FreeInstance(c) };
+    for location in &local {
+        let records = instantiate_and_free(&raw, Some(location));
+        let said = |status| messages(&records, status);
+        assert_eq!(
+            said(fmi2Status_fmi2Warning),
+            Vec::<String>::new(),
+            "{location}"
+        );
+        let event = format!("instantiated JournalBearing (resources: {plain})");
+        assert_eq!(said(fmi2Status_fmi2OK), vec![event], "{location}");
     }
-    // Only the unusable one is reported (as a warning: the models read no resources).
-    let warnings: Vec<_> = records
-        .lock()
-        .unwrap()
+    // The models read no resources, so an unusable location is a warning, not a failure.
+    for (location, says) in [
+        (
+            "file://fileserver/share/resources",
+            "names the remote host 'fileserver'",
+        ),
+        ("http://host/x", "is not a file: URI"),
+        ("file:///tmp/bad%zz", "invalid %-escape '%zz'"),
+    ] {
+        let records = instantiate_and_free(&raw, Some(location));
+        let warnings = messages(&records, fmi2Status_fmi2Warning);
+        assert_eq!(warnings.len(), 1, "{location}: {warnings:?}");
+        assert!(
+            warnings[0].contains(location) && warnings[0].contains(says),
+            "{warnings:?}"
+        );
+        let event = "instantiated JournalBearing (resources: none)".to_string();
+        assert_eq!(messages(&records, fmi2Status_fmi2OK), vec![event]);
+    }
+    let records = instantiate_and_free(&raw, None);
+    assert!(messages(&records, fmi2Status_fmi2Warning).is_empty());
+}
+
+fn instantiate_and_free(raw: &Raw, location: Option<&str>) -> Records {
+    let records = Records::default();
+    let location = location.map(|l| std::ffi::CString::new(l).unwrap());
+    let c = raw.instantiate_as(
+        &records,
+        &raw.guid,
+        fmi2Type_fmi2CoSimulation,
+        location.as_deref(),
+    );
+    assert!(!c.is_null(), "{location:?}");
+    unsafe { raw.lib.fmi2FreeInstance(c) };
+    records
+}
+
+fn messages(records: &Records, status: fmi2Status) -> Vec<String> {
+    let records = records.lock().unwrap();
+    records
         .iter()
-        .filter(|r| r.status == fmi2Status_fmi2Warning)
+        .filter(|r| r.status == status)
         .map(|r| r.message.clone())
-        .collect();
-    assert_eq!(warnings.len(), 1, "{warnings:?}");
-    assert!(warnings[0].contains("http://host/x"));
+        .collect()
 }
 
 #[test]
