@@ -59,6 +59,13 @@ def crank_fmu(fmu_dir):
 
 
 @pytest.fixture(scope="session")
+def ssp_file(fmu_dir):
+    """The coupled system's SSP that `cargo xtask fmu` writes beside the FMUs."""
+    return _required_file("LUBEJOINT_SSP", fmu_dir / "SliderCrankBearing.ssp",
+                          "run `cargo xtask fmu`")
+
+
+@pytest.fixture(scope="session")
 def cosim():
     """The Rust master's CLI (`cargo xtask test` sets LUBEJOINT_COSIM)."""
     return _required_file("LUBEJOINT_COSIM", ROOT / "target/release/cosim",

@@ -1,5 +1,5 @@
-"""The coupled system as an SSP (tests/fmpy/ssp/SliderCrankBearing.ssd with its parameter set
-SliderCrankBearing.ssv), packed with the built FMUs and run by fmpy.ssp.simulate_ssp.
+"""The coupled system's SSP as `cargo xtask fmu` ships it (fmu-build/SliderCrankBearing.ssp:
+ssp/SliderCrankBearing.ssd and .ssv with the built FMUs), run by fmpy.ssp.simulate_ssp.
 
 What fmpy 0.3.32's SSP master does (read from fmpy/ssp/simulation.py; see README.md):
   * fixed step only; each step every component gets its inputs from the connectors, steps
@@ -11,17 +11,18 @@ What fmpy 0.3.32's SSP master does (read from fmpy/ssp/simulation.py; see README
   * a row of the result is labelled with the step's start time but holds the values after
     the step;
   * the SSD's ParameterBindings are parsed but not applied: simulate_ssp applies only the
-    ParameterSet passed to it, and only numeric values (an ssv:Enumeration item name goes
-    through int()). The harness therefore reads the SSD's own binding and maps item names to
-    their values from the FMUs' model descriptions;
-  * DefaultExperiment, units and connection transformations are not used.
+    ParameterSet passed to it (numbers through int()/float()). The harness passes the SSD's
+    own binding; enumerations are bound as ssv:Integer so that it needs no translation;
+  * DefaultExperiment, units, connection transformations and vendor annotations (the SSD's
+    OMSimulator annotation) are not used; the harness takes the step from that annotation so
+    that both tools run the file at the same step.
 """
 
-import copy
 import math
 import pathlib
 import time
 import zipfile
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -30,50 +31,53 @@ from fmpy.ssp.ssd import read_ssd
 
 import master
 
-HERE = pathlib.Path(__file__).resolve().parent
+ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
 
-SSD = HERE / "ssp" / "SliderCrankBearing.ssd"
-SSV = HERE / "ssp" / "SliderCrankBearing.ssv"
-SSV_RESOURCE = "resources/SliderCrankBearing.ssv"
+SSD_ENTRY = "SystemStructure.ssd"
+SSV_ENTRY = "resources/SliderCrankBearing.ssv"
+OMS = "{https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd}"
 
-# One crank revolution (the free crank slows down: q = 2 pi near t = 0.02746 s), with the
-# largest step tried whose result stays within 1 % of the Rust master: relative RMS of e
-# against the linearised Rust run over the revolution 1e-7 s: 1.9 %, 6.25e-8 s: 0.49 %,
-# 5e-8 s: 0.15 %. 440 000 steps of fmpy's Python loop take about 20 s.
-SSP_STEP = 6.25e-8
+# One crank revolution (the free crank slows down: q = 2 pi near t = 0.02746 s); the SSD's
+# DefaultExperiment is the paper's five, which fmpy's Python loop would take ~100 s for.
 SSP_STOP = 0.0275
 
 
-def pack(path, bearing_fmu, crank_fmu, ssv_text=None):
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as ssp:
-        ssp.write(SSD, "SystemStructure.ssd")
-        if ssv_text is None:
-            ssp.write(SSV, SSV_RESOURCE)
-        else:
-            ssp.writestr(SSV_RESOURCE, ssv_text)
-        ssp.write(bearing_fmu, "resources/JournalBearing.fmu")
-        ssp.write(crank_fmu, "resources/SliderCrank.fmu")
+def oms_step_size(ssp):
+    """The communication step of the SSD's OMSimulator annotation (oms:FixedStepMaster)."""
+    with zipfile.ZipFile(ssp) as archive:
+        root = ElementTree.fromstring(archive.read(SSD_ENTRY))
+    [master] = root.iter(f"{OMS}FixedStepMaster")
+    assert master.get("description") == "oms-ma"
+    return float(master.get("stepSize"))
+
+
+def with_ssv(ssp, path, ssv_text):
+    """A copy of the archive `ssp` at `path` with another parameter set."""
+    with zipfile.ZipFile(ssp) as source, zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as out:
+        for entry in source.infolist():
+            data = ssv_text.encode() if entry.filename == SSV_ENTRY else source.read(entry)
+            out.writestr(entry, data)
     return path
 
 
-@pytest.fixture(scope="module")
-def ssp_file(tmp_path_factory, bearing_fmu, crank_fmu):
-    return pack(tmp_path_factory.mktemp("ssp") / "SliderCrankBearing.ssp", bearing_fmu,
-                crank_fmu)
-
-
-def bound_parameters(ssp, fmus):
-    """The SSD system's ParameterBinding as the ParameterSet simulate_ssp accepts: the
-    parameter set read from the SSP, enumeration item names replaced by their values."""
+def bound_parameters(ssp):
+    """The SSD system's ParameterBinding (the parameter set read from the SSP), for
+    simulate_ssp, which does not apply it by itself."""
     ssd = read_ssd(str(ssp))
     [binding] = ssd.system.parameterBindings
     [parameter_set] = binding.parameterValues
-    parameter_set = copy.deepcopy(parameter_set)
-    for parameter in parameter_set.parameters:
-        if parameter.type == "Enumeration":
-            component, variable = parameter.name.split(".", 1)
-            parameter.value = fmus[component].enum_value(variable, parameter.value)
     return parameter_set
+
+
+def test_archive_holds_the_ssd_the_ssv_and_the_fmus_just_built(ssp_file, bearing_fmu,
+                                                                 crank_fmu):
+    with zipfile.ZipFile(ssp_file) as archive:
+        assert sorted(archive.namelist()) == sorted(
+            [SSD_ENTRY, SSV_ENTRY, "resources/JournalBearing.fmu", "resources/SliderCrank.fmu"])
+        assert archive.read("resources/JournalBearing.fmu") == bearing_fmu.read_bytes()
+        assert archive.read("resources/SliderCrank.fmu") == crank_fmu.read_bytes()
+        assert archive.read(SSD_ENTRY) == (ROOT / "ssp/SliderCrankBearing.ssd").read_bytes()
+        assert archive.read(SSV_ENTRY) == (ROOT / "ssp/SliderCrankBearing.ssv").read_bytes()
 
 
 def test_ssd_is_valid_and_describes_the_coupling(ssp_file, bearing, crank):
@@ -95,9 +99,9 @@ def test_ssd_is_valid_and_describes_the_coupling(ssp_file, bearing, crank):
 
 
 def test_parameter_set_is_the_papers_case(ssp_file, bearing, crank):
-    """The SSV holds the case the Python and the Rust masters run (master.PAPER_*)."""
-    parameters = {p.name: p.value for p in
-                  bound_parameters(ssp_file, {"bearing": bearing, "crank": crank}).parameters}
+    """The SSV holds the case the Python and the Rust masters run (master.PAPER_*), with each
+    enumeration item as its value in the FMU's model description."""
+    parameters = {p.name: p for p in bound_parameters(ssp_file).parameters}
     expected = {**{f"bearing.{k}": v for k, v in master.PAPER_BEARING.items()},
                 **{f"crank.{k}": v for k, v in master.PAPER_CRANK.items()}}
     fmus = {"bearing": bearing, "crank": crank}
@@ -105,24 +109,27 @@ def test_parameter_set_is_the_papers_case(ssp_file, bearing, crank):
     for name, value in expected.items():
         if isinstance(value, str):
             component, variable = name.split(".", 1)
-            assert parameters[name] == fmus[component].enum_value(variable, value), name
+            assert parameters[name].type == "Integer", name
+            assert int(parameters[name].value) == fmus[component].enum_value(variable, value), name
         else:
-            assert float(parameters[name]) == pytest.approx(value, rel=1e-15), name
+            assert parameters[name].type == "Real", name
+            assert float(parameters[name].value) == pytest.approx(value, rel=1e-15), name
 
 
 @pytest.fixture(scope="module")
-def ssp_run(ssp_file, bearing, crank, harness_report):
-    parameters = bound_parameters(ssp_file, {"bearing": bearing, "crank": crank})
+def ssp_run(ssp_file, harness_report):
+    step = oms_step_size(ssp_file)
     started = time.perf_counter()
-    result = simulate_ssp(str(ssp_file), stop_time=SSP_STOP, step_size=SSP_STEP,
-                          parameter_set=parameters)
+    result = simulate_ssp(str(ssp_file), stop_time=SSP_STOP, step_size=step,
+                          parameter_set=bound_parameters(ssp_file))
     wall = time.perf_counter() - started
-    harness_report(f"fmpy simulate_ssp: H = {SSP_STEP:g} s to t = {SSP_STOP} s, "
+    harness_report(f"fmpy simulate_ssp: H = {step:g} s (the SSD's) to t = {SSP_STOP} s, "
                    f"{len(result)} steps, {wall:.1f} s wall")
-    return result
+    return result, step
 
 
 def test_simulate_ssp_applies_the_connections(ssp_run):
+    ssp_run, _ = ssp_run
     for name in master.KINEMATICS:
         np.testing.assert_array_equal(ssp_run[f"bearing.{name}"], ssp_run[f"crank.{name}"])
     for name in master.FORCE:
@@ -131,6 +138,7 @@ def test_simulate_ssp_applies_the_connections(ssp_run):
 
 def test_simulate_ssp_runs_a_revolution_inside_the_clearance(ssp_run, run_cosim,
                                                              harness_report):
+    ssp_run, step = ssp_run
     eps = ssp_run["bearing.eps"]
     assert np.all(eps < 1.0)
     assert eps.max() > 0.9  # the pin does come close to the wall
@@ -139,7 +147,7 @@ def test_simulate_ssp_runs_a_revolution_inside_the_clearance(ssp_run, run_cosim,
     # label + one step), relative RMS of e = (e_x, e_y) over the Rust samples in the run.
     rust = run_cosim("--model", "dynamic", "--ld", "0.5", "--revolutions", "5",
                      "--coupling", "linearized").data
-    t = ssp_run["time"] + SSP_STEP
+    t = ssp_run["time"] + step
     inside = rust["time"] <= t[-1]
     e_ref = (rust["e_x"][inside], rust["e_y"][inside])
     rms = master.relative_rms(rust["time"][inside], e_ref, t,
@@ -150,28 +158,29 @@ def test_simulate_ssp_runs_a_revolution_inside_the_clearance(ssp_run, run_cosim,
     assert rms < 0.01
 
 
-def constant_speed_ssv(speed):
-    """The SSV with the crank driven at `speed` instead of free from 250 rad/s."""
-    text = SSV.read_text()
-    for old, new in (('name="crank.drive"><ssv:Enumeration value="free"',
-                      'name="crank.drive"><ssv:Enumeration value="constant_speed"'),
+def constant_speed_ssv(speed, crank):
+    """The shipped SSV with the crank driven at `speed` instead of free from 250 rad/s."""
+    text = (ROOT / "ssp/SliderCrankBearing.ssv").read_text()
+    free, constant = (crank.enum_value("drive", item) for item in ("free", "constant_speed"))
+    for old, new in ((f'name="crank.drive"><ssv:Integer value="{free}"/>',
+                      f'name="crank.drive"><ssv:Integer value="{constant}"/>'),
                      ('<ssv:Real value="250" unit="rad/s"/>',
                       f'<ssv:Real value="{speed}" unit="rad/s"/>')):
-        assert old in text
+        assert text.count(old) == 1, old
         text = text.replace(old, new)
     return text
 
 
-def test_parameter_binding_reaches_the_fmus_only_when_passed(tmp_path, bearing_fmu,
-                                                             crank_fmu, bearing, crank):
-    """With the crank driven at 100 rad/s by the SSV: applied (as the harness passes it),
-    q = 100 t; left to simulate_ssp alone, the FMUs run on their start values (free crank
-    from 250 rad/s): fmpy does not apply the SSD's ParameterBindings."""
-    ssp = pack(tmp_path / "ConstantSpeed.ssp", bearing_fmu, crank_fmu, constant_speed_ssv(100))
+def test_a_changed_ssv_value_reaches_the_fmus_only_when_passed(ssp_file, tmp_path, crank):
+    """With the crank driven at 100 rad/s by the SSV (an enumeration and a real changed):
+    applied (as the harness passes it), q = 100 t exactly as the constant-speed drive
+    prescribes; left to simulate_ssp alone, the FMUs run on their start values (free crank
+    from 250 rad/s, q = 250 t to first order over 0.2 ms): fmpy does not apply the SSD's
+    ParameterBindings."""
+    ssp = with_ssv(ssp_file, tmp_path / "ConstantSpeed.ssp", constant_speed_ssv(100, crank))
     steps, h = 200, 1e-6
     bound = simulate_ssp(str(ssp), stop_time=steps * h, step_size=h,
-                         parameter_set=bound_parameters(ssp, {"bearing": bearing,
-                                                              "crank": crank}))
+                         parameter_set=bound_parameters(ssp))
     t = bound["time"] + h
     np.testing.assert_allclose(bound["crank.q"], 100.0 * t, rtol=1e-9)
     unbound = simulate_ssp(str(ssp), stop_time=steps * h, step_size=h)

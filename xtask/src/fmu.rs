@@ -1,5 +1,6 @@
 //! Building and packaging the FMUs.
 
+use crate::ssp::{self, BuiltFmu};
 use crate::system::{ensure_debian_packages, output, run};
 use crate::{root, Counts, Result};
 use std::fs;
@@ -76,7 +77,8 @@ pub fn write_xml() -> Result {
     Ok(())
 }
 
-/// `cargo xtask fmu`: builds and zips every FMU; returns the archives.
+/// `cargo xtask fmu`: builds and zips every FMU, then the coupled system's SSP (`ssp.rs`);
+/// returns the FMU archives.
 pub fn build_fmus() -> Result<Vec<PathBuf>> {
     let started = Instant::now();
     build_release()?;
@@ -87,6 +89,7 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
     fs::create_dir_all(&out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let mut archives = Vec::new();
+    let mut built = Vec::new();
     for identifier in model_identifiers()? {
         let xml = metadata(&["xml", &identifier])?;
         let committed = fs::read_to_string(committed_xml(&identifier)).unwrap_or_default();
@@ -105,8 +108,15 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
         ];
         write_zip(&path, &entries)?;
         eprintln!("xtask: wrote {}", path.display());
-        archives.push(path);
+        archives.push(path.clone());
+        built.push(BuiltFmu {
+            identifier,
+            archive: path,
+            model_description: xml,
+        });
     }
+    let system = ssp::write_ssp(&out_dir, &built)?;
+    eprintln!("xtask: wrote {}", system.display());
     eprintln!(
         "xtask: `cargo xtask fmu` took {:.1} s",
         started.elapsed().as_secs_f64()
@@ -115,7 +125,7 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
 }
 
 /// Zip entry names always use '/', whatever the host, as the FMI standard requires.
-fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
+pub fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
     let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     let file = fs::File::create(path).map_err(|e| fail(&e))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -187,6 +197,15 @@ pub fn reproduce(extra: &[String]) -> Result {
 pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
     run(cargo()
         .current_dir(root())
-        .args(["run", "--release", "-p", "lubejoint-cosim", "--bin", "cosim", "--", subcommand])
+        .args([
+            "run",
+            "--release",
+            "-p",
+            "lubejoint-cosim",
+            "--bin",
+            "cosim",
+            "--",
+            subcommand,
+        ])
         .args(extra))
 }

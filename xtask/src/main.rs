@@ -1,6 +1,7 @@
 //! Project tasks: `cargo xtask <task>`.
 //!
-//! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`
+//! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`, and
+//!   the coupled system with them into `fmu-build/SliderCrankBearing.ssp` (from `ssp/`)
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
@@ -20,6 +21,7 @@
 mod fmu;
 mod harness;
 mod memcheck;
+mod ssp;
 mod system;
 mod validate;
 
