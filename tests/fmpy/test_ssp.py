@@ -19,10 +19,8 @@ What fmpy 0.3.32's SSP master does (read from fmpy/ssp/simulation.py; see README
 """
 
 import math
-import pathlib
 import time
 import zipfile
-from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -30,34 +28,11 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
 import master
+import ssp_tools
+from ssp_tools import SSD_ENTRY, SSV_ENTRY, constant_speed_ssv, oms_step_size, with_ssv
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
-
-SSD_ENTRY = "SystemStructure.ssd"
-SSV_ENTRY = "resources/SliderCrankBearing.ssv"
-OMS = "{https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd}"
-
-# One crank revolution (the free crank slows down: q = 2 pi near t = 0.02746 s); the SSD's
-# DefaultExperiment is the paper's five, which fmpy's Python loop would take ~100 s for.
-SSP_STOP = 0.0275
-
-
-def oms_step_size(ssp):
-    """The communication step of the SSD's OMSimulator annotation (oms:FixedStepMaster)."""
-    with zipfile.ZipFile(ssp) as archive:
-        root = ElementTree.fromstring(archive.read(SSD_ENTRY))
-    [master] = root.iter(f"{OMS}FixedStepMaster")
-    assert master.get("description") == "oms-ma"
-    return float(master.get("stepSize"))
-
-
-def with_ssv(ssp, path, ssv_text):
-    """A copy of the archive `ssp` at `path` with another parameter set."""
-    with zipfile.ZipFile(ssp) as source, zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as out:
-        for entry in source.infolist():
-            data = ssv_text.encode() if entry.filename == SSV_ENTRY else source.read(entry)
-            out.writestr(entry, data)
-    return path
+# One revolution, not the SSD's five (DefaultExperiment): fmpy's Python loop takes ~20 s each.
+SSP_STOP = ssp_tools.ONE_REVOLUTION_S
 
 
 def bound_parameters(ssp):
@@ -76,8 +51,8 @@ def test_archive_holds_the_ssd_the_ssv_and_the_fmus_just_built(ssp_file, bearing
             [SSD_ENTRY, SSV_ENTRY, "resources/JournalBearing.fmu", "resources/SliderCrank.fmu"])
         assert archive.read("resources/JournalBearing.fmu") == bearing_fmu.read_bytes()
         assert archive.read("resources/SliderCrank.fmu") == crank_fmu.read_bytes()
-        assert archive.read(SSD_ENTRY) == (ROOT / "ssp/SliderCrankBearing.ssd").read_bytes()
-        assert archive.read(SSV_ENTRY) == (ROOT / "ssp/SliderCrankBearing.ssv").read_bytes()
+        assert archive.read(SSD_ENTRY) == ssp_tools.SOURCE_SSD.read_bytes()
+        assert archive.read(SSV_ENTRY) == ssp_tools.SOURCE_SSV.read_bytes()
 
 
 def test_ssd_is_valid_and_describes_the_coupling(ssp_file, bearing, crank):
@@ -143,32 +118,15 @@ def test_simulate_ssp_runs_a_revolution_inside_the_clearance(ssp_run, run_cosim,
     assert np.all(eps < 1.0)
     assert eps.max() > 0.9  # the pin does come close to the wall
     assert ssp_run["crank.q"][-1] >= 2 * math.pi
-    # Against the Rust master's linearised run, by time (a row holds the values at its
-    # label + one step), relative RMS of e = (e_x, e_y) over the Rust samples in the run.
-    rust = run_cosim("--model", "dynamic", "--ld", "0.5", "--revolutions", "5",
-                     "--coupling", "linearized").data
+    # Against the Rust master's linearised run (a row holds the values at its label + one
+    # step).
+    rust = run_cosim(*ssp_tools.RUST_LINEARIZED).data
     t = ssp_run["time"] + step
-    inside = rust["time"] <= t[-1]
-    e_ref = (rust["e_x"][inside], rust["e_y"][inside])
-    rms = master.relative_rms(rust["time"][inside], e_ref, t,
-                              (ssp_run["crank.e_x"], ssp_run["crank.e_y"]))
+    rms, inside = ssp_tools.rms_against(rust, t, ssp_run["crank.e_x"], ssp_run["crank.e_y"])
     harness_report(f"fmpy simulate_ssp vs rust linearized: rel RMS in e over the first "
                    f"revolution = {rms:.3e}; max eps {eps.max():.4f} vs "
                    f"{rust['eps'][inside].max():.4f}")
     assert rms < 0.01
-
-
-def constant_speed_ssv(speed, crank):
-    """The shipped SSV with the crank driven at `speed` instead of free from 250 rad/s."""
-    text = (ROOT / "ssp/SliderCrankBearing.ssv").read_text()
-    free, constant = (crank.enum_value("drive", item) for item in ("free", "constant_speed"))
-    for old, new in ((f'name="crank.drive"><ssv:Integer value="{free}"/>',
-                      f'name="crank.drive"><ssv:Integer value="{constant}"/>'),
-                     ('<ssv:Real value="250" unit="rad/s"/>',
-                      f'<ssv:Real value="{speed}" unit="rad/s"/>')):
-        assert text.count(old) == 1, old
-        text = text.replace(old, new)
-    return text
 
 
 def test_a_changed_ssv_value_reaches_the_fmus_only_when_passed(ssp_file, tmp_path, crank):
