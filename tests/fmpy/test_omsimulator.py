@@ -65,12 +65,18 @@ def test_each_fmu_alone_runs_without_a_warning(omsimulator, fmu, request, tmp_pa
     run(omsimulator, request.getfixturevalue(fmu), tmp_path, "--stopTime=0.01")
 
 
-def test_the_ssp_runs_a_revolution_close_to_the_linearised_master(omsimulator, ssp_file,
-                                                                   run_cosim, tmp_path,
-                                                                   harness_report):
-    run(omsimulator, ssp_file, tmp_path, f"--stopTime={ssp_tools.ONE_REVOLUTION_S}",
+@pytest.fixture(scope="module")
+def revolution(omsimulator, ssp_file, tmp_path_factory):
+    """One revolution of the shipped SSP in OMSimulator (its result columns)."""
+    cwd = tmp_path_factory.mktemp("omsimulator")
+    run(omsimulator, ssp_file, cwd, f"--stopTime={ssp_tools.ONE_REVOLUTION_S}",
         "--resultFile=run.csv")
-    result = read_result(tmp_path / "run.csv")
+    return read_result(cwd / "run.csv")
+
+
+def test_the_ssp_runs_a_revolution_close_to_the_linearised_master(revolution, ssp_file,
+                                                                   run_cosim, harness_report):
+    result = revolution
     assert result["crank.q"][-1] >= 2 * np.pi
     assert result["bearing.eps"].max() < 1.0
     rust = run_cosim(*ssp_tools.RUST_LINEARIZED).data
@@ -94,3 +100,19 @@ def test_a_changed_ssv_value_reaches_the_fmus(omsimulator, ssp_file, crank, tmp_
     result = read_result(tmp_path / "run.csv")
     np.testing.assert_allclose(result["crank.q"], 100.0 * result["time"], rtol=1e-9, atol=1e-15)
     np.testing.assert_allclose(result["crank.q_dot"], 100.0, rtol=1e-12)
+
+
+def test_omsimulator_couples_like_the_rust_zero_order_hold_master(revolution, ssp_file,
+                                                                   run_cosim, harness_report):
+    """The second method: our own fixed-step master (Gauss-Seidel, force held) at the SSD's
+    step through the same FMUs. If oms-ma reads the force after the new kinematics, as the
+    module's docstring says, the two runs are the same up to the interpolation of
+    OMSimulator's 1e-6 s result rows (measured 3.9e-7)."""
+    step = ssp_tools.oms_step_size(ssp_file)
+    rust = run_cosim("--model", "dynamic", "--ld", "0.5", "--revolutions", "1",
+                     "--coupling", "zoh", "--step", f"{step!r}").data
+    rms, _ = ssp_tools.rms_against(rust, revolution["time"], revolution["crank.e_x"],
+                                   revolution["crank.e_y"])
+    harness_report(f"OMSimulator oms-ma vs rust zoh, both H = {step:g} s: rel RMS in e over "
+                   f"the first revolution = {rms:.3e}")
+    assert rms < 1e-5
