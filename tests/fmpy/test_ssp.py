@@ -93,6 +93,8 @@ def test_parameter_set_is_the_papers_case(ssp_file, bearing, crank):
 
 @pytest.fixture(scope="module")
 def ssp_run(ssp_file, harness_report):
+    # The step OMSimulator runs the file at. fmpy's Jacobi master, one step more lag, is off by
+    # 0.49 % there against the linearised master (1e-7 s: 1.9 %, 5e-8 s: 0.15 %).
     step = oms_step_size(ssp_file)
     started = time.perf_counter()
     result = simulate_ssp(str(ssp_file), stop_time=SSP_STOP, step_size=step,

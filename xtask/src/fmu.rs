@@ -216,15 +216,6 @@ pub fn reproduce(extra: &[String]) -> Result {
 pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
     run(cargo()
         .current_dir(root())
-        .args([
-            "run",
-            "--release",
-            "-p",
-            "lubejoint-cosim",
-            "--bin",
-            "cosim",
-            "--",
-            subcommand,
-        ])
+        .args(["run", "--release", "-p", "lubejoint-cosim", "--bin", "cosim", "--", subcommand])
         .args(extra))
 }
