@@ -39,6 +39,8 @@ impl StiffLaw {
             theta_2_rad: 0.0,
             friction_torque_n_m: 0.0,
             power_loss_w: 0.0,
+            side_flow_m3_s: 0.0,
+            supply_flow_m3_s: 0.0,
         };
         let coefficients = FilmCoefficients {
             stiffness_n_m: stiffness,

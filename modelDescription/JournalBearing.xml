@@ -36,6 +36,9 @@
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="FilmModel" description="Film-force model: three short-bearing closed forms or the finite-volume Reynolds solution (see the documentation)">
@@ -56,6 +59,13 @@
       <Enumeration>
         <Item name="reynolds" value="1" description="p &gt;= 0 complementarity (Swift-Stieber / Reynolds condition)"/>
         <Item name="clip" value="2" description="Linear solve, then negative pressures set to zero"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Supply" description="Where the finite model is fed with oil (the short-bearing models have no supply)">
+      <Enumeration>
+        <Item name="none" value="1" description="No supply: periodic film, p &gt;= 0"/>
+        <Item name="max_film_line" value="2" description="p = supply_pressure on the axial line through the maximum film (the published tables&apos; assumption)"/>
+        <Item name="axial_grooves" value="3" description="groove_count equally spaced full-length axial grooves fixed in the bearing, p = supply_pressure over them"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -110,132 +120,164 @@
       <Enumeration declaredType="Cavitation" start="1"/>
     </ScalarVariable>
     <!-- index 11 -->
+    <ScalarVariable name="supply" valueReference="13" description="Finite model: oil supply (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Supply" start="1"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="supply_pressure" valueReference="14" description="Finite model: gauge pressure of the oil supply, &gt;= 0 (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="groove_count" valueReference="15" description="Finite model, supply = axial_grooves: number of equally spaced grooves, 1..8 (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="2"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="groove_angle" valueReference="16" description="Finite model, supply = axial_grooves: centre of the first groove, counter-clockwise from +X (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="groove_width" valueReference="17" description="Finite model, supply = axial_grooves: angular width of each groove, &gt; 0, grooves may not overlap (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.3490658503988659"/>
+    </ScalarVariable>
+    <!-- index 16 -->
     <ScalarVariable name="e_x" valueReference="20" description="Journal centre minus bearing centre, X (bearing frame)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 12 -->
+    <!-- index 17 -->
     <ScalarVariable name="e_y" valueReference="21" description="Journal centre minus bearing centre, Y (bearing frame)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 13 -->
+    <!-- index 18 -->
     <ScalarVariable name="v_x" valueReference="22" description="de_x/dt" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 14 -->
+    <!-- index 19 -->
     <ScalarVariable name="v_y" valueReference="23" description="de_y/dt" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 20 -->
     <ScalarVariable name="omega" valueReference="24" description="Journal angular velocity relative to the bearing, counter-clockwise positive" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 21 -->
     <ScalarVariable name="F_x" valueReference="40" description="Force of the film on the journal, X" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 22 -->
     <ScalarVariable name="F_y" valueReference="41" description="Force of the film on the journal, Y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 23 -->
     <ScalarVariable name="eps" valueReference="42" description="Eccentricity ratio |e|/c" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 24 -->
     <ScalarVariable name="h_min" valueReference="43" description="Minimum film thickness c(1 - eps)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 25 -->
     <ScalarVariable name="p_max" valueReference="44" description="Largest film pressure (gauge)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 26 -->
     <ScalarVariable name="theta_1" valueReference="45" description="Start of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 27 -->
     <ScalarVariable name="theta_2" valueReference="46" description="End of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 28 -->
     <ScalarVariable name="K_xx" valueReference="47" description="Stiffness -dF_x/de_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 29 -->
     <ScalarVariable name="K_xy" valueReference="48" description="Stiffness -dF_x/de_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 30 -->
     <ScalarVariable name="K_yx" valueReference="49" description="Stiffness -dF_y/de_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 31 -->
     <ScalarVariable name="K_yy" valueReference="50" description="Stiffness -dF_y/de_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 32 -->
     <ScalarVariable name="C_xx" valueReference="51" description="Damping -dF_x/dv_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 33 -->
     <ScalarVariable name="C_xy" valueReference="52" description="Damping -dF_x/dv_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 34 -->
     <ScalarVariable name="C_yx" valueReference="53" description="Damping -dF_y/dv_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 35 -->
     <ScalarVariable name="C_yy" valueReference="54" description="Damping -dF_y/dv_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 36 -->
     <ScalarVariable name="friction_torque" valueReference="55" description="Viscous torque of the film on the journal about its axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 37 -->
     <ScalarVariable name="power_loss" valueReference="56" description="Power dissipated in the film by shear" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="side_flow" valueReference="57" description="Finite model: oil flow leaving the film through both ends (0 for the short-bearing models)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3/s"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="supply_flow" valueReference="58" description="Finite model: oil flow entering through the supply; equals side_flow in a steady state (0 with supply = none and for the short-bearing models)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3/s"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="16" dependencies="11 12 13 14 15"/>
-      <Unknown index="17" dependencies="11 12 13 14 15"/>
-      <Unknown index="18" dependencies="11 12"/>
-      <Unknown index="19" dependencies="11 12"/>
-      <Unknown index="20" dependencies="11 12 13 14 15"/>
-      <Unknown index="21" dependencies="11 12 13 14 15"/>
-      <Unknown index="22" dependencies="11 12 13 14 15"/>
-      <Unknown index="23" dependencies="11 12 13 14 15"/>
-      <Unknown index="24" dependencies="11 12 13 14 15"/>
-      <Unknown index="25" dependencies="11 12 13 14 15"/>
-      <Unknown index="26" dependencies="11 12 13 14 15"/>
-      <Unknown index="27" dependencies="11 12 13 14 15"/>
-      <Unknown index="28" dependencies="11 12 13 14 15"/>
-      <Unknown index="29" dependencies="11 12 13 14 15"/>
-      <Unknown index="30" dependencies="11 12 13 14 15"/>
-      <Unknown index="31" dependencies="11 12 13 14 15"/>
-      <Unknown index="32" dependencies="11 12 13 14 15"/>
+      <Unknown index="21" dependencies="16 17 18 19 20"/>
+      <Unknown index="22" dependencies="16 17 18 19 20"/>
+      <Unknown index="23" dependencies="16 17"/>
+      <Unknown index="24" dependencies="16 17"/>
+      <Unknown index="25" dependencies="16 17 18 19 20"/>
+      <Unknown index="26" dependencies="16 17 18 19 20"/>
+      <Unknown index="27" dependencies="16 17 18 19 20"/>
+      <Unknown index="28" dependencies="16 17 18 19 20"/>
+      <Unknown index="29" dependencies="16 17 18 19 20"/>
+      <Unknown index="30" dependencies="16 17 18 19 20"/>
+      <Unknown index="31" dependencies="16 17 18 19 20"/>
+      <Unknown index="32" dependencies="16 17 18 19 20"/>
+      <Unknown index="33" dependencies="16 17 18 19 20"/>
+      <Unknown index="34" dependencies="16 17 18 19 20"/>
+      <Unknown index="35" dependencies="16 17 18 19 20"/>
+      <Unknown index="36" dependencies="16 17 18 19 20"/>
+      <Unknown index="37" dependencies="16 17 18 19 20"/>
+      <Unknown index="38" dependencies="16 17 18 19 20"/>
+      <Unknown index="39" dependencies="16 17 18 19 20"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

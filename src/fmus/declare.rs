@@ -16,6 +16,7 @@ pub const N_S_PER_M: Unit = Unit::si("N.s/m", 1, 0, -1, 0);
 pub const N_S_PER_RAD: Unit = Unit::si("N.s/rad", 1, 1, -1, -1);
 pub const PA: Unit = Unit::si("Pa", 1, -1, -2, 0);
 pub const PA_S: Unit = Unit::si("Pa.s", 1, -1, -1, 0);
+pub const M3_PER_S: Unit = Unit::si("m3/s", 0, 3, -1, 0);
 pub const W: Unit = Unit::si("W", 1, 2, -3, 0);
 pub const N_M: Unit = Unit::si("N.m", 1, 2, -2, 0);
 pub const J: Unit = Unit::si("J", 1, 2, -2, 0);

@@ -40,6 +40,30 @@ pub struct FiniteOptions {
     /// scales like √(1 − ε)).
     #[serde(default)]
     pub theta_grading: f64,
+    /// Where oil is supplied (default: nowhere, the periodic film).
+    #[serde(default)]
+    pub supply: Supply,
+}
+
+/// Oil supply of the Finite model: where the film is held at the supply pressure. The
+/// short-bearing models have no supply.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum Supply {
+    /// None: the film is periodic around the circumference (p ≥ 0 only).
+    #[default]
+    None,
+    /// p = `pressure_pa` on the axial line through the maximum film (moves with the journal;
+    /// the assumption of the published finite-bearing tables).
+    MaxFilmLine { pressure_pa: f64 },
+    /// `count` equally spaced axial grooves fixed in the bearing, running the whole length;
+    /// the first centred at `angle_rad` (counter-clockwise from +X), each `width_rad` wide;
+    /// p = `pressure_pa` over them.
+    AxialGrooves {
+        pressure_pa: f64,
+        count: usize,
+        angle_rad: f64,
+        width_rad: f64,
+    },
 }
 
 fn default_true() -> bool {
@@ -55,6 +79,7 @@ impl Default for FiniteOptions {
             tolerance: 1e-10,
             circumferential_flow: true,
             theta_grading: 0.0,
+            supply: Supply::None,
         }
     }
 }

@@ -17,6 +17,8 @@ fn output(force_n: Vector2<f64>, eps: f64, geometry: &BearingGeometry) -> FilmOu
         theta_2_rad: 0.0,
         friction_torque_n_m: 0.0,
         power_loss_w: 0.0,
+        side_flow_m3_s: 0.0,
+        supply_flow_m3_s: 0.0,
     }
 }
 

@@ -24,6 +24,9 @@ impl CoSimModel for JournalBearing {
             L => p.length_m,
             C => p.clearance_m,
             MU => p.viscosity_pa_s,
+            SUPPLY_PRESSURE => p.supply_pressure_pa,
+            GROOVE_ANGLE => p.groove_angle_rad,
+            GROOVE_WIDTH => p.groove_width_rad,
             E_X => self.e_m[0],
             E_Y => self.e_m[1],
             V_X => self.v_m_s[0],
@@ -55,6 +58,8 @@ impl CoSimModel for JournalBearing {
                     THETA_2 => output.theta_2_rad,
                     FRICTION_TORQUE => output.friction_torque_n_m,
                     POWER_LOSS => output.power_loss_w,
+                    SIDE_FLOW => output.side_flow_m3_s,
+                    SUPPLY_FLOW => output.supply_flow_m3_s,
                     _ => return Err(format!("no real variable has value reference {vr}")),
                 }
             }
@@ -69,6 +74,9 @@ impl CoSimModel for JournalBearing {
             L => &mut p.length_m,
             C => &mut p.clearance_m,
             MU => &mut p.viscosity_pa_s,
+            SUPPLY_PRESSURE => &mut p.supply_pressure_pa,
+            GROOVE_ANGLE => &mut p.groove_angle_rad,
+            GROOVE_WIDTH => &mut p.groove_width_rad,
             E_X => &mut self.e_m[0],
             E_Y => &mut self.e_m[1],
             V_X => &mut self.v_m_s[0],
@@ -95,6 +103,8 @@ impl CoSimModel for JournalBearing {
             N_THETA => p.n_theta,
             N_Z => p.n_z,
             CAVITATION => p.cavitation,
+            SUPPLY => p.supply,
+            GROOVE_COUNT => p.groove_count,
             _ => return Err(format!("no integer variable has value reference {vr}")),
         })
     }
@@ -108,6 +118,8 @@ impl CoSimModel for JournalBearing {
             N_THETA => &mut p.n_theta,
             N_Z => &mut p.n_z,
             CAVITATION => &mut p.cavitation,
+            SUPPLY => &mut p.supply,
+            GROOVE_COUNT => &mut p.groove_count,
             _ => return Err(format!("integer value reference {vr} cannot be set")),
         };
         *slot = value;

@@ -12,7 +12,7 @@ pub mod variables;
 use crate::fmi2::{CoSimModel, ValueRef, VarType, Variable};
 use crate::physics::{
     BearingGeometry, Cavitation, Film, FilmCoefficients, FilmError, FilmModel, FilmOutput,
-    FilmSpec, FiniteOptions, Kinematics, Quadrature,
+    FilmSpec, FiniteOptions, Kinematics, Quadrature, Supply,
 };
 use serde::{Deserialize, Serialize};
 use variables::*;
@@ -30,6 +30,29 @@ struct Parameters {
     n_theta: i32,
     n_z: i32,
     cavitation: i32,
+    // The supply parameters came later: states saved before them decode with the defaults.
+    #[serde(default = "default_supply")]
+    supply: i32,
+    #[serde(default)]
+    supply_pressure_pa: f64,
+    #[serde(default = "default_groove_count")]
+    groove_count: i32,
+    #[serde(default)]
+    groove_angle_rad: f64,
+    #[serde(default = "default_groove_width")]
+    groove_width_rad: f64,
+}
+
+fn default_supply() -> i32 {
+    SUPPLY_NONE
+}
+
+fn default_groove_count() -> i32 {
+    2
+}
+
+fn default_groove_width() -> f64 {
+    GROOVE_WIDTH_DEFAULT_RAD
 }
 
 /// The film evaluated at the current inputs, if it has been since they last changed.
@@ -85,6 +108,11 @@ impl Default for JournalBearing {
                 n_theta: 0,
                 n_z: 0,
                 cavitation: 0,
+                supply: 0,
+                supply_pressure_pa: 0.0,
+                groove_count: 0,
+                groove_angle_rad: 0.0,
+                groove_width_rad: 0.0,
             },
             e_m: [0.0; 2],
             v_m_s: [0.0; 2],
@@ -165,6 +193,7 @@ impl Parameters {
         enum_item("model", MODEL, self.model)?;
         enum_item("quadrature", QUADRATURE, self.quadrature)?;
         enum_item("cavitation", CAVITATION, self.cavitation)?;
+        enum_item("supply", SUPPLY, self.supply)?;
         let points = count(
             "quadrature_points",
             self.quadrature_points,
@@ -186,6 +215,7 @@ impl Parameters {
             n_theta,
             n_z,
             cavitation,
+            supply: self.supply()?,
             ..FiniteOptions::default()
         };
         finite.validate().map_err(|e| e.to_string())?;
@@ -194,6 +224,30 @@ impl Parameters {
             MODEL_GUMBEL => FilmSpec::Gumbel,
             MODEL_FINITE => FilmSpec::Finite(finite),
             _ => FilmSpec::Dynamic { quadrature },
+        })
+    }
+
+    /// The selected supply. Every supply parameter is checked (as the grooves would use it),
+    /// whichever supply is selected.
+    fn supply(&self) -> Result<Supply, String> {
+        let grooves = Supply::AxialGrooves {
+            pressure_pa: self.supply_pressure_pa,
+            count: count("groove_count", self.groove_count, 1, 8)?,
+            angle_rad: self.groove_angle_rad,
+            width_rad: self.groove_width_rad,
+        };
+        FiniteOptions {
+            supply: grooves,
+            ..FiniteOptions::default()
+        }
+        .validate()
+        .map_err(|e| e.to_string())?;
+        Ok(match self.supply {
+            SUPPLY_MAX_FILM_LINE => Supply::MaxFilmLine {
+                pressure_pa: self.supply_pressure_pa,
+            },
+            SUPPLY_AXIAL_GROOVES => grooves,
+            _ => Supply::None,
         })
     }
 }
@@ -300,5 +354,7 @@ fn check_output(o: &FilmOutput) -> Result<(), String> {
         ("theta_2", o.theta_2_rad),
         ("friction_torque", o.friction_torque_n_m),
         ("power_loss", o.power_loss_w),
+        ("side_flow", o.side_flow_m3_s),
+        ("supply_flow", o.supply_flow_m3_s),
     ])
 }

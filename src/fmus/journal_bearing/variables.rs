@@ -15,6 +15,11 @@ pub const QUADRATURE_POINTS: ValueRef = 7;
 pub const N_THETA: ValueRef = 8;
 pub const N_Z: ValueRef = 9;
 pub const CAVITATION: ValueRef = 10;
+pub const SUPPLY: ValueRef = 13;
+pub const SUPPLY_PRESSURE: ValueRef = 14;
+pub const GROOVE_COUNT: ValueRef = 15;
+pub const GROOVE_ANGLE: ValueRef = 16;
+pub const GROOVE_WIDTH: ValueRef = 17;
 // Inputs.
 pub const E_X: ValueRef = 20;
 pub const E_Y: ValueRef = 21;
@@ -40,6 +45,8 @@ pub const C_YX: ValueRef = 53;
 pub const C_YY: ValueRef = 54;
 pub const FRICTION_TORQUE: ValueRef = 55;
 pub const POWER_LOSS: ValueRef = 56;
+pub const SIDE_FLOW: ValueRef = 57;
+pub const SUPPLY_FLOW: ValueRef = 58;
 
 // Enumeration values (FMI enumeration items start at 1).
 pub const MODEL_SOMMERFELD: i32 = 1;
@@ -50,6 +57,11 @@ pub const QUADRATURE_EXACT: i32 = 1;
 pub const QUADRATURE_RECTANGLE: i32 = 2;
 pub const CAVITATION_REYNOLDS: i32 = 1;
 pub const CAVITATION_CLIP: i32 = 2;
+pub const SUPPLY_NONE: i32 = 1;
+pub const SUPPLY_MAX_FILM_LINE: i32 = 2;
+pub const SUPPLY_AXIAL_GROOVES: i32 = 3;
+/// 20°, the usual width of an axial groove.
+pub const GROOVE_WIDTH_DEFAULT_RAD: f64 = 0.3490658503988659;
 
 const FILM_MODEL: EnumType = EnumType {
     name: "FilmModel",
@@ -111,6 +123,28 @@ const CAVITATION_TYPE: EnumType = EnumType {
     ],
 };
 
+const SUPPLY_TYPE: EnumType = EnumType {
+    name: "Supply",
+    description: "Where the finite model is fed with oil (the short-bearing models have no supply)",
+    items: &[
+        EnumItem {
+            name: "none",
+            value: SUPPLY_NONE,
+            description: "No supply: periodic film, p >= 0",
+        },
+        EnumItem {
+            name: "max_film_line",
+            value: SUPPLY_MAX_FILM_LINE,
+            description: "p = supply_pressure on the axial line through the maximum film (the published tables' assumption)",
+        },
+        EnumItem {
+            name: "axial_grooves",
+            value: SUPPLY_AXIAL_GROOVES,
+            description: "groove_count equally spaced full-length axial grooves fixed in the bearing, p = supply_pressure over them",
+        },
+    ],
+};
+
 const E_ONLY: &[ValueRef] = &[E_X, E_Y];
 
 pub const VARIABLES: &[Variable] = &[
@@ -157,6 +191,40 @@ pub const VARIABLES: &[Variable] = &[
         &CAVITATION_TYPE,
         CAVITATION_REYNOLDS,
         "Finite model: cavitation treatment",
+    ),
+    enum_parameter(
+        "supply",
+        SUPPLY,
+        &SUPPLY_TYPE,
+        SUPPLY_NONE,
+        "Finite model: oil supply (ignored by the short-bearing models)",
+    ),
+    real_parameter(
+        "supply_pressure",
+        SUPPLY_PRESSURE,
+        Some(&PA),
+        0.0,
+        "Finite model: gauge pressure of the oil supply, >= 0 (ignored by the short-bearing models)",
+    ),
+    integer_parameter(
+        "groove_count",
+        GROOVE_COUNT,
+        2,
+        "Finite model, supply = axial_grooves: number of equally spaced grooves, 1..8 (ignored by the short-bearing models)",
+    ),
+    real_parameter(
+        "groove_angle",
+        GROOVE_ANGLE,
+        Some(&RAD),
+        0.0,
+        "Finite model, supply = axial_grooves: centre of the first groove, counter-clockwise from +X (ignored by the short-bearing models)",
+    ),
+    real_parameter(
+        "groove_width",
+        GROOVE_WIDTH,
+        Some(&RAD),
+        GROOVE_WIDTH_DEFAULT_RAD,
+        "Finite model, supply = axial_grooves: angular width of each groove, > 0, grooves may not overlap (ignored by the short-bearing models)",
     ),
     input(
         "e_x",
@@ -243,6 +311,20 @@ pub const VARIABLES: &[Variable] = &[
         INPUTS,
         "Power dissipated in the film by shear",
     ),
+    output(
+        "side_flow",
+        SIDE_FLOW,
+        Some(&M3_PER_S),
+        INPUTS,
+        "Finite model: oil flow leaving the film through both ends (0 for the short-bearing models)",
+    ),
+    output(
+        "supply_flow",
+        SUPPLY_FLOW,
+        Some(&M3_PER_S),
+        INPUTS,
+        "Finite model: oil flow entering through the supply; equals side_flow in a steady state (0 with supply = none and for the short-bearing models)",
+    ),
 ];
 
 const DOCUMENTATION: &str = r#"<h2>Conventions</h2>
@@ -267,6 +349,12 @@ in fmi2DoStep; K and C only when one of them or a directional derivative is aske
 reading an output then returns fmi2Error; the log message names the value. Restore an earlier
 FMU state (fmi2SetFMUstate) to continue.</li>
 <li>Parameters are fixed; bad values are rejected by fmi2ExitInitializationMode with a message.</li>
+<li>Oil supply (finite model only; the short-bearing models ignore it): <code>supply</code> =
+none (periodic film), max_film_line (p = supply_pressure on the axial line through the maximum
+film) or axial_grooves (groove_count grooves fixed in the bearing, the first centred at
+groove_angle, each groove_width wide, the full length, p = supply_pressure over them).
+side_flow is the flow out of both ends of the film, supply_flow the flow delivered by the
+supply (the two are equal in a steady state with the reynolds cavitation).</li>
 <li>fmi2GetDirectionalDerivative gives dF/de = -K, dF/dv = -C, dF/domega, and the derivatives of
 eps and h_min (undefined at e = 0).</li>
 </ul>
@@ -278,8 +366,10 @@ pub const INFO: ModelInfo = ModelInfo {
     model_identifier: "JournalBearing",
     guid: "{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}",
     description: "Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal's motion",
-    units: &[&M, &M_PER_S, &RAD, &RAD_PER_S, &N, &N_PER_M, &N_S_PER_M, &PA, &PA_S, &W, &N_M],
-    enum_types: &[&FILM_MODEL, &QUADRATURE_TYPE, &CAVITATION_TYPE],
+    units: &[
+        &M, &M_PER_S, &RAD, &RAD_PER_S, &N, &N_PER_M, &N_S_PER_M, &PA, &PA_S, &W, &N_M, &M3_PER_S,
+    ],
+    enum_types: &[&FILM_MODEL, &QUADRATURE_TYPE, &CAVITATION_TYPE, &SUPPLY_TYPE],
     variables: VARIABLES,
     default_experiment: DefaultExperiment {
         start_time: 0.0,

@@ -17,11 +17,16 @@ use super::mesh::{AxialMesh, ThetaMesh};
 
 /// Per-θ-column coefficients of A and b (or their derivatives along one direction), and the
 /// force weights: F_loc = Σ_kj 2 w_j p_kj (force_r_k, force_t_k).
+///
+/// An oil supply (supply.rs) adds a conductance `supply_k` from each cell of column k to the
+/// supply pressure: (A p)_kj gains w_j supply_k p_kj and b_kj gains w_j supply_k p_supply.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Columns {
     pub g: Vec<f64>,
     pub d: Vec<f64>,
     pub beta: Vec<f64>,
+    pub supply: Vec<f64>,
+    pub supply_pressure_pa: f64,
     pub force_r: Vec<f64>,
     pub force_t: Vec<f64>,
 }
@@ -50,6 +55,9 @@ pub(super) enum Direction {
     RadialVelocity,
     TangentialVelocity,
     Omega,
+    /// The supply arcs moving by +1 rad in ψ, everything else fixed (supply.rs; grooves fixed
+    /// in the bearing move so in the mesh when the line of centres turns).
+    SupplyShift,
 }
 
 impl Columns {
@@ -58,6 +66,7 @@ impl Columns {
             &mut self.g,
             &mut self.d,
             &mut self.beta,
+            &mut self.supply,
             &mut self.force_r,
             &mut self.force_t,
         ] {
@@ -69,6 +78,8 @@ impl Columns {
     pub fn fill(&mut self, mesh: &ThetaMesh, axial: &AxialMesh, frame: &Frame) {
         let n = mesh.n;
         self.resize(n);
+        self.supply.fill(0.0);
+        self.supply_pressure_pa = 0.0;
         let (c, x, dz) = (frame.clearance_m, frame.e_r, axial.dz);
         let (mu, r) = (frame.viscosity_pa_s, frame.radius_m);
         for k in 0..n {
@@ -102,6 +113,8 @@ impl Columns {
     ) {
         let n = mesh.n;
         self.resize(n);
+        self.supply.fill(0.0);
+        self.supply_pressure_pa = 0.0;
         let (c, x, dz) = (frame.clearance_m, frame.e_r, axial.dz);
         let (mu, r) = (frame.viscosity_pa_s, frame.radius_m);
         let moving = direction == Direction::Radial;
@@ -151,6 +164,7 @@ impl Columns {
                 Direction::RadialVelocity => (0.0, 12.0 * mu * (s1 - s0)),
                 Direction::TangentialVelocity => (0.0, -12.0 * mu * (c1 - c0)),
                 Direction::Omega => (6.0 * mu * x * (c1 - c0), 0.0),
+                Direction::SupplyShift => (0.0, 0.0),
             };
             self.beta[k] = -dz * (couette + squeeze);
             self.force_r[k] = r * dz * (ds1 - ds0);
@@ -184,17 +198,20 @@ pub(super) fn apply(coef: &Columns, axial: &AxialMesh, x: &[f64], y: &mut [f64])
             if j + 1 < m {
                 z += axial.off[j] * x[c + 1];
             }
-            let theta = g_next * (xc - x[cell(next, j, m)]) + g_prev * (xc - x[cell(prev, j, m)]);
+            let theta = g_next * (xc - x[cell(next, j, m)])
+                + g_prev * (xc - x[cell(prev, j, m)])
+                + coef.supply[k] * xc;
             y[c] = axial.weight[j] * theta + d * z;
         }
     }
 }
 
-/// b_kj = w_j β_k.
+/// b_kj = w_j (β_k + supply_k p_supply).
 #[inline]
 pub(super) fn source(coef: &Columns, axial: &AxialMesh, c: usize) -> f64 {
     let m = axial.m;
-    axial.weight[c % m] * coef.beta[c / m]
+    let k = c / m;
+    axial.weight[c % m] * (coef.beta[k] + coef.supply[k] * coef.supply_pressure_pa)
 }
 
 /// F_loc = Σ 2 w_j p_kj (force_r_k, force_t_k).

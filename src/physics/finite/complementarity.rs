@@ -40,7 +40,7 @@ fn assemble_and_factor(
         env.add(
             u,
             u,
-            w * (coef.g[k] + coef.g[prev]) + coef.d[k] * axial.diag[j],
+            w * (coef.g[k] + coef.g[prev] + coef.supply[k]) + coef.d[k] * axial.diag[j],
         );
         for_each_neighbour(c, n, m, |nb| {
             let v = env.index[nb];

@@ -2,6 +2,7 @@
 
 use super::assemble::{apply, cell, force, Columns};
 use super::mesh::{AxialMesh, ThetaMesh};
+use super::supply::{self, Layout};
 use crate::physics::{BearingGeometry, FilmOutput};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -52,6 +53,7 @@ pub(super) struct State<'a> {
     pub mesh: &'a ThetaMesh,
     pub axial: &'a AxialMesh,
     pub coef: &'a Columns,
+    pub supply: &'a Layout,
     pub frame: Direction2,
     pub e: Vector2<f64>,
     pub omega: f64,
@@ -127,7 +129,9 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
     ax.resize(p.len(), 0.0);
     apply(state.coef, state.axial, p, ax);
     // pᵀ A_full p = 2 pᵀ A_folded p.
-    let energy: f64 = 2.0 * p.iter().zip(ax.iter()).map(|(a, b)| a * b).sum::<f64>();
+    let energy: f64 = 2.0
+        * (p.iter().zip(ax.iter()).map(|(a, b)| a * b).sum::<f64>()
+            + supply::energy_correction(state.supply, state.coef, state.axial, p));
     let power_loss_w = couette * state.omega + r / (12.0 * mu) * energy.max(0.0);
 
     FilmOutput {
@@ -140,6 +144,9 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
         theta_2_rad,
         friction_torque_n_m,
         power_loss_w,
+        // Filled by the caller (flows.rs).
+        side_flow_m3_s: 0.0,
+        supply_flow_m3_s: 0.0,
     }
 }
 

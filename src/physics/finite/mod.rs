@@ -9,19 +9,23 @@
 //!   p·(A p − b) = 0 by a primal–dual active-set method, warm-started).
 //! * sensitivity.rs: K, C and ∂F/∂ω from the discrete solution.
 //! * field.rs: derived outputs and the pressure field.
+//! * supply.rs: the oil supply as prescribed cells and cut links of the θ mesh.
+//! * flows.rs: side leakage and supply flow from the operator's face fluxes.
 
 mod assemble;
 mod complementarity;
 mod envelope;
 mod field;
+mod flows;
 mod mesh;
 mod sensitivity;
+mod supply;
 
 pub use field::PressureField;
 
 use super::{
     BearingGeometry, Cavitation, FilmCoefficients, FilmError, FilmModel, FilmOutput, FiniteOptions,
-    Kinematics,
+    Kinematics, Supply,
 };
 use assemble::{Columns, Direction, Frame};
 use complementarity::Workspace;
@@ -67,6 +71,9 @@ struct Inner {
     linear: Vec<f64>,
     ws: Workspace,
     scratch: sensitivity::Scratch,
+    /// The supply arcs and where they fall on the mesh, for the last solve.
+    arcs: supply::Arcs,
+    supply: supply::Layout,
 }
 
 /// What a serialised Finite model holds: inputs and the warm start, not the scratch buffers.
@@ -120,6 +127,7 @@ impl FiniteOptions {
     /// Rejects fewer than 4 cells in either direction, a mesh too large to store, a
     /// non-finite or non-positive tolerance, or a grading outside [0, 1).
     pub fn validate(&self) -> Result<(), FilmError> {
+        validate_supply(&self.supply)?;
         if self.n_theta < 4 {
             return Err(invalid(
                 "n_theta",
@@ -161,6 +169,45 @@ impl FiniteOptions {
     }
 }
 
+/// Rejects a negative or non-finite supply pressure, a groove count outside 1..=8, a
+/// non-finite groove angle, and grooves of width ≤ 0 or so wide that they touch.
+fn validate_supply(supply: &Supply) -> Result<(), FilmError> {
+    let pressure = match *supply {
+        Supply::None => return Ok(()),
+        Supply::MaxFilmLine { pressure_pa } => pressure_pa,
+        Supply::AxialGrooves {
+            pressure_pa,
+            count,
+            angle_rad,
+            width_rad,
+        } => {
+            if !(1..=8).contains(&count) {
+                return Err(invalid("groove_count", count as f64, "must be in 1..=8"));
+            }
+            if !angle_rad.is_finite() {
+                return Err(invalid("groove_angle", angle_rad, "must be finite"));
+            }
+            // Equally spaced: they overlap (or leave no land) once w ≥ 2π/count.
+            if !(width_rad > 0.0 && width_rad < std::f64::consts::TAU / count as f64) {
+                return Err(invalid(
+                    "groove_width",
+                    width_rad,
+                    "must be > 0 and less than 2π/groove_count (grooves may not overlap)",
+                ));
+            }
+            pressure_pa
+        }
+    };
+    if !(pressure.is_finite() && pressure >= 0.0) {
+        return Err(invalid(
+            "supply_pressure",
+            pressure,
+            "must be finite and >= 0 (gauge)",
+        ));
+    }
+    Ok(())
+}
+
 impl Finite {
     /// Builds the model, rejecting bad geometry or options ([`FiniteOptions::validate`]).
     pub fn new(geometry: BearingGeometry, options: FiniteOptions) -> Result<Self, FilmError> {
@@ -185,6 +232,8 @@ impl Finite {
                 linear: vec![0.0; cells],
                 ws: Workspace::default(),
                 scratch: sensitivity::Scratch::default(),
+                arcs: supply::Arcs::default(),
+                supply: supply::Layout::default(),
             }),
         })
     }
@@ -276,12 +325,27 @@ impl Finite {
         self.inner
             .coef
             .fill(&self.inner.theta, &self.inner.axial, &frame);
+        self.inner.arcs.rebuild(&self.options.supply, dir);
+        supply::impose(
+            &mut self.inner.supply,
+            &self.inner.arcs,
+            &self.inner.theta,
+            self.inner.axial.dz,
+            &mut self.inner.coef,
+        );
         if !self.warm && self.options.cavitation == Cavitation::Reynolds {
             // Cold start: guess the short-bearing cavitated set (columns with no converging
             // source, β ≤ 0); far closer than the unconstrained solution's, fewer iterations.
             let m = self.inner.axial.m;
             for (c, flag) in self.inner.cavitated.iter_mut().enumerate() {
                 *flag = self.inner.coef.beta[c / m] <= 0.0;
+            }
+        }
+        if self.inner.supply.active {
+            // A supplied cell is never cavitated (p = p_supply ≥ 0 there).
+            let m = self.inner.axial.m;
+            for (c, flag) in self.inner.cavitated.iter_mut().enumerate() {
+                *flag &= !self.inner.supply.is_prescribed(c / m);
             }
         }
         let result = match self.options.cavitation {
@@ -323,11 +387,23 @@ impl Finite {
             mesh: &self.inner.theta,
             axial: &self.inner.axial,
             coef: &self.inner.coef,
+            supply: &self.inner.supply,
             frame: dir,
             e: kinematics.eccentricity_m,
             omega: kinematics.omega_rad_s,
         };
-        let output = field::outputs(&state, &self.inner.pressure, &mut self.inner.ws.ax);
+        let mut output = field::outputs(&state, &self.inner.pressure, &mut self.inner.ws.ax);
+        let flows = flows::flows(
+            &self.inner.coef,
+            &self.inner.axial,
+            &self.inner.theta,
+            &frame,
+            &self.inner.supply,
+            &self.inner.pressure,
+            &mut self.inner.ws.ax,
+        );
+        output.side_flow_m3_s = flows.side_m3_s;
+        output.supply_flow_m3_s = flows.supply_m3_s;
         check_finite(&output)?;
         Ok((dir, frame, output))
     }
@@ -349,6 +425,7 @@ impl Finite {
             },
             pressure: &self.inner.pressure,
             clipped,
+            supply: &self.inner.supply,
         };
         let mut d = |direction| {
             sensitivity::force_derivative(
@@ -374,11 +451,19 @@ impl Finite {
             // F(Q e, Q v) = Q F(e, v) for every rotation Q (the mesh turns with e), so along
             // e_t: |e| ∂F/∂e_t = J F − (∂F/∂v) J v, J the 90° rotation. This includes the mesh
             // turning, so it is the exact derivative of what `evaluate` returns.
+            // Grooves fixed in the bearing break that symmetry: turning e by dφ also moves
+            // them by −dφ through the mesh, which adds −∂F/∂(shift).
             let f = output.force_n;
             let v = kinematics.velocity_m_s;
             let jf = Vector2::new(-f.y, f.x);
             let jv = Vector2::new(-v.y, v.x);
-            (jf - dfdv * jv) / frame.e_r
+            let shift = if self.inner.arcs.fixed_in_bearing {
+                let d_shift = d(Direction::SupplyShift);
+                rot * Vector2::new(d_shift[0], d_shift[1])
+            } else {
+                Vector2::zeros()
+            };
+            (jf - dfdv * jv - shift) / frame.e_r
         } else {
             let d_et = d(Direction::TangentialFixedMesh);
             rot * Vector2::new(d_et[0], d_et[1])

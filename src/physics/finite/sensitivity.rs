@@ -12,6 +12,7 @@
 use super::assemble::{apply, force, source, Columns, Direction, Frame};
 use super::complementarity::Workspace;
 use super::mesh::{AxialMesh, ThetaMesh};
+use super::supply::{self, Layout};
 
 /// Buffers for the sensitivity solves.
 #[derive(Debug, Clone, Default)]
@@ -29,6 +30,8 @@ pub(super) struct Solution<'a> {
     pub pressure: &'a [f64],
     /// Clip only: zero dp where the linear solution was clipped.
     pub clipped: bool,
+    /// The supply's prescribed cells and cut links (held fixed, like the cavitated set).
+    pub supply: &'a Layout,
 }
 
 /// dF_loc/dx (line-of-centres components) along `direction`.
@@ -43,6 +46,7 @@ pub(super) fn force_derivative(
 ) -> [f64; 2] {
     let cells = solution.linear.len();
     scratch.dcoef.fill_derivative(mesh, axial, frame, direction);
+    supply::impose_derivative(solution.supply, mesh, direction, &mut scratch.dcoef);
     ws.ax.resize(cells, 0.0);
     apply(&scratch.dcoef, axial, solution.linear, &mut ws.ax);
     let len = ws.env.len();

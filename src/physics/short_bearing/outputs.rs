@@ -95,6 +95,9 @@ pub(crate) fn assemble(
         // The Poiseuille part is a non-negative integral analytically; max() only removes a
         // rounding-level negative value.
         power_loss_w: couette_n_m_s * omega * omega + poiseuille_w.max(0.0),
+        // The short-bearing models have no supply; their side flow is not computed.
+        side_flow_m3_s: 0.0,
+        supply_flow_m3_s: 0.0,
     }
 }
 
