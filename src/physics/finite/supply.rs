@@ -16,8 +16,8 @@
 //! stays symmetric positive definite and every solver and derivative handles it unchanged.
 
 use super::assemble::{cell, Columns, Direction};
-use super::mesh::AxialMesh;
 use super::field::Direction2;
+use super::mesh::AxialMesh;
 use super::mesh::ThetaMesh;
 use crate::physics::Supply;
 use std::f64::consts::{PI, TAU};
