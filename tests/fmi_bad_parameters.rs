@@ -184,3 +184,66 @@ fn slider_crank_refuses_out_of_range_parameters() {
         ],
     );
 }
+
+/// The oil supply's parameters are checked whatever supply and model are selected (so a bad
+/// value never lies dormant): pressure ≥ 0 and finite, 1..=8 grooves, a finite angle, and a
+/// width > 0 that leaves land between equally spaced grooves.
+#[test]
+fn journal_bearing_refuses_bad_supply_parameters() {
+    let Some([bearing, _]) = raw_fmus() else {
+        return;
+    };
+    for supply in 1..=3 {
+        let supply = ("supply", Int(supply));
+        for value in [-1.0, f64::NAN, f64::INFINITY] {
+            assert_refused(
+                &bearing,
+                &[supply, ("supply_pressure", Real(value))],
+                "must be finite and >= 0",
+            );
+        }
+        for value in [0, 9, -2] {
+            assert_refused(
+                &bearing,
+                &[supply, ("groove_count", Int(value))],
+                "must be in 1..=8",
+            );
+        }
+        assert_refused(
+            &bearing,
+            &[supply, ("groove_angle", Real(f64::NAN))],
+            "must be finite",
+        );
+        for value in [0.0, -0.1, f64::NAN, std::f64::consts::PI] {
+            // π with the default two grooves: they would touch.
+            assert_refused(
+                &bearing,
+                &[supply, ("groove_width", Real(value))],
+                "grooves may not overlap",
+            );
+        }
+        assert_refused(
+            &bearing,
+            &[
+                supply,
+                ("groove_count", Int(8)),
+                ("groove_width", Real(std::f64::consts::TAU / 8.0)),
+            ],
+            "grooves may not overlap",
+        );
+    }
+    for value in [0, 4, -1] {
+        assert_refused(&bearing, &[("supply", Int(value))], "must be one of");
+    }
+    assert_accepted(
+        &bearing,
+        &[
+            ("model", Int(4)),
+            ("supply", Int(3)),
+            ("supply_pressure", Real(2e5)),
+            ("groove_count", Int(8)),
+            ("groove_width", Real(0.7)),
+            ("groove_angle", Real(-12.0)),
+        ],
+    );
+}
