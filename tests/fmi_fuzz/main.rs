@@ -827,7 +827,20 @@ fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
     let points = s.int(t, "quadrature_points");
     let (n_theta, n_z) = (s.int(t, "n_theta"), s.int(t, "n_z"));
     let cavitation = s.int(t, "cavitation");
-    let valid = [d, l, c, mu].into_iter().all(positive)
+    let supply = s.int(t, "supply");
+    let supply_pa = s.real(t, "supply_pressure");
+    let grooves = s.int(t, "groove_count");
+    let (groove_angle, groove_width) = (s.real(t, "groove_angle"), s.real(t, "groove_width"));
+    // Every supply parameter is checked whichever supply is selected.
+    let supply_valid = within(supply as f64, 1.0, 3.0)
+        && supply_pa.is_finite()
+        && supply_pa >= 0.0
+        && within(grooves as f64, 1.0, 8.0)
+        && groove_angle.is_finite()
+        && groove_width > 0.0
+        && groove_width < std::f64::consts::TAU / grooves as f64;
+    let valid = supply_valid
+        && [d, l, c, mu].into_iter().all(positive)
         && c < 0.5 * d
         && within(model as f64, 1.0, 4.0)
         && within(rule as f64, 1.0, 2.0)
@@ -846,6 +859,7 @@ fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
             && c <= 0.1 * d
             && within(mu, 1e-4, 10.0)
             && (model != 4 || n_theta * n_z <= 4096)
+            && supply_pa <= 1e9
     })
 }
 
@@ -2489,9 +2503,19 @@ fn every_bit_flip_of_a_serialized_state_is_refused_or_harmless() {
         "LUBEJOINT_FUZZ_CALL_TIMEOUT_S",
         20,
     )));
-    let configurations: [(usize, &[(&str, i32)]); 4] = [
+    let configurations: [(usize, &[(&str, i32)]); 5] = [
         (BEARING, &[]),
         (BEARING, &[("model", 4), ("n_theta", 12), ("n_z", 6)]),
+        (
+            BEARING,
+            &[
+                ("model", 4),
+                ("n_theta", 12),
+                ("n_z", 6),
+                ("supply", 3),
+                ("groove_count", 3),
+            ],
+        ),
         (BEARING, &[("quadrature", 2), ("quadrature_points", 50)]),
         (1, &[]),
     ];

@@ -18,6 +18,7 @@ STIFFNESS = dict(kg=1, s=-2)  # N/m
 DAMPING = dict(kg=1, s=-1)  # N s/m
 PRESSURE = dict(kg=1, m=-1, s=-2)
 VISCOSITY = dict(kg=1, m=-1, s=-1)
+FLOW = dict(m=3, s=-1)
 POWER = dict(kg=1, m=2, s=-3)
 TORQUE = dict(kg=1, m=2, s=-2)
 MASS = dict(kg=1)
@@ -41,6 +42,12 @@ BEARING = {
     "n_theta": ("parameter", None, 30, None),
     "n_z": ("parameter", None, 30, None),
     "cavitation": ("parameter", None, "reynolds", {"reynolds", "clip"}),
+    # No oil supply by default (the periodic film); two 20-degree grooves when asked for.
+    "supply": ("parameter", None, "none", {"none", "max_film_line", "axial_grooves"}),
+    "supply_pressure": ("parameter", PRESSURE, 0.0, None),
+    "groove_count": ("parameter", None, 2, None),
+    "groove_angle": ("parameter", ANGLE, 0.0, None),
+    "groove_width": ("parameter", ANGLE, 0.3490658503988659, None),
     # The simulation starts with the journal centred and at rest.
     "e_x": ("input", LENGTH, 0.0, None),
     "e_y": ("input", LENGTH, 0.0, None),
@@ -57,6 +64,8 @@ BEARING = {
     **{name: ("output", unit, None, None) for name, unit in COEFFICIENTS},
     "friction_torque": ("output", TORQUE, None, None),
     "power_loss": ("output", POWER, None, None),
+    "side_flow": ("output", FLOW, None, None),
+    "supply_flow": ("output", FLOW, None, None),
 }
 
 CRANK = {
