@@ -2,10 +2,11 @@
 //!
 //! cold: a fresh model per call (no warm start, buffers allocated);
 //! warm: one model stepping along a slowly moving trajectory, as in a time series.
+//! supply/*: the same warm evaluations with each oil supply (Reynolds cavitation).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lubejoint::physics::{
-    BearingGeometry, Cavitation, FilmModel, Finite, FiniteOptions, Kinematics,
+    BearingGeometry, Cavitation, FilmModel, Finite, FiniteOptions, Kinematics, Supply,
 };
 use std::hint::black_box;
 
@@ -67,5 +68,38 @@ fn bench(crit: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// What an oil supply costs on top of the periodic film, side by side.
+fn supply_bench(crit: &mut Criterion) {
+    let g = BearingGeometry::paper(0.5);
+    let path = trajectory(&g);
+    let supplies = [
+        ("none", Supply::None),
+        ("max_film_line", Supply::MaxFilmLine { pressure_pa: 2e5 }),
+        (
+            "axial_grooves",
+            Supply::AxialGrooves {
+                pressure_pa: 2e5,
+                count: 2,
+                angle_rad: 0.0,
+                width_rad: 20f64.to_radians(),
+            },
+        ),
+    ];
+    for (name, supply) in supplies {
+        let options = FiniteOptions {
+            supply,
+            ..FiniteOptions::default()
+        };
+        crit.bench_function(&format!("finite30x30/supply/{name}/warm_linearized"), |b| {
+            let mut m = Finite::new(g, options).unwrap();
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % path.len();
+                black_box(m.evaluate_linearized(&path[i]).unwrap())
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench, supply_bench);
 criterion_main!(benches);
