@@ -1,6 +1,8 @@
 //! Behaviour of the Finite (FVM) model as a component: input checks, e = 0, rotation
 //! invariance, warm start, and the analytic K, C against finite differences of its own force.
 
+mod finite_support;
+
 use lubejoint::physics::{
     BearingGeometry, Cavitation, Film, FilmError, FilmModel, FilmSpec, Finite, FiniteOptions,
     Kinematics,
@@ -198,25 +200,8 @@ fn coefficients_match_finite_differences() {
             .evaluate_linearized(&k)
             .unwrap();
         let f = |k: &Kinematics| model(g, cavitation, grading).evaluate(k).unwrap().force_n;
-        let he = 1e-7 * g.clearance_m;
-        let hv = 1e-7 * k.velocity_m_s.norm();
-        let mut fd_k = Matrix2::zeros();
-        let mut fd_c = Matrix2::zeros();
-        for j in 0..2 {
-            let (mut kp, mut km) = (k, k);
-            kp.eccentricity_m[j] += he;
-            km.eccentricity_m[j] -= he;
-            fd_k.set_column(j, &(-(f(&kp) - f(&km)) / (2.0 * he)));
-            let (mut kp, mut km) = (k, k);
-            kp.velocity_m_s[j] += hv;
-            km.velocity_m_s[j] -= hv;
-            fd_c.set_column(j, &(-(f(&kp) - f(&km)) / (2.0 * hv)));
-        }
-        let hw = 1e-6 * k.omega_rad_s;
-        let (mut kp, mut km) = (k, k);
-        kp.omega_rad_s += hw;
-        km.omega_rad_s -= hw;
-        let fd_w = (f(&kp) - f(&km)) / (2.0 * hw);
+        let fd = finite_support::central_differences(f, &k, g.clearance_m);
+        let (fd_k, fd_c, fd_w) = (fd.stiffness_n_m, fd.damping_n_s_m, fd.force_per_omega_n_s);
         let close = |a: f64, b: f64| a.abs().max(b.abs()) * 1e-5;
         let rel = |a: Matrix2<f64>, b: Matrix2<f64>| (a - b).norm() / b.norm();
         println!(

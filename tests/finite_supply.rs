@@ -3,6 +3,8 @@
 //! continuity of F while grooves fixed in the bearing slide through the turning mesh, and K, C
 //! as exact derivatives of the discrete model.
 
+mod finite_support;
+
 use lubejoint::physics::{
     BearingGeometry, Cavitation, FilmModel, FilmOutput, Finite, FiniteOptions, Kinematics, Supply,
 };
@@ -338,25 +340,8 @@ fn coefficients_match_finite_differences_for_every_supply() {
             let k = at(&g, eps, angle, [0.004, -0.003], 250.0);
             let (_, coef) = Finite::new(g, o).unwrap().evaluate_linearized(&k).unwrap();
             let f = |k: &Kinematics| evaluate(g, o, k).force_n;
-            let he = 1e-7 * g.clearance_m;
-            let hv = 1e-7 * k.velocity_m_s.norm();
-            let mut fd_k = Matrix2::zeros();
-            let mut fd_c = Matrix2::zeros();
-            for j in 0..2 {
-                let (mut kp, mut km) = (k, k);
-                kp.eccentricity_m[j] += he;
-                km.eccentricity_m[j] -= he;
-                fd_k.set_column(j, &(-(f(&kp) - f(&km)) / (2.0 * he)));
-                let (mut kp, mut km) = (k, k);
-                kp.velocity_m_s[j] += hv;
-                km.velocity_m_s[j] -= hv;
-                fd_c.set_column(j, &(-(f(&kp) - f(&km)) / (2.0 * hv)));
-            }
-            let hw = 1e-6 * k.omega_rad_s;
-            let (mut kp, mut km) = (k, k);
-            kp.omega_rad_s += hw;
-            km.omega_rad_s -= hw;
-            let fd_w = (f(&kp) - f(&km)) / (2.0 * hw);
+            let fd = finite_support::central_differences(f, &k, g.clearance_m);
+            let (fd_k, fd_c, fd_w) = (fd.stiffness_n_m, fd.damping_n_s_m, fd.force_per_omega_n_s);
             let rel = |a: Matrix2<f64>, b: Matrix2<f64>| (a - b).norm() / b.norm();
             let (rk, rc) = (rel(coef.stiffness_n_m, fd_k), rel(coef.damping_n_s_m, fd_c));
             let rw = (coef.force_per_omega_n_s - fd_w).norm() / fd_w.norm();

@@ -66,6 +66,18 @@ pub enum Supply {
     },
 }
 
+impl Supply {
+    /// The supply's gauge pressure [Pa] (0 without a supply).
+    pub fn pressure_pa(&self) -> f64 {
+        match *self {
+            Supply::None => 0.0,
+            Supply::MaxFilmLine { pressure_pa } | Supply::AxialGrooves { pressure_pa, .. } => {
+                pressure_pa
+            }
+        }
+    }
+}
+
 fn default_true() -> bool {
     true
 }

@@ -172,32 +172,29 @@ impl FiniteOptions {
 /// Rejects a negative or non-finite supply pressure, a groove count outside 1..=8, a
 /// non-finite groove angle, and grooves of width ≤ 0 or so wide that they touch.
 fn validate_supply(supply: &Supply) -> Result<(), FilmError> {
-    let pressure = match *supply {
-        Supply::None => return Ok(()),
-        Supply::MaxFilmLine { pressure_pa } => pressure_pa,
-        Supply::AxialGrooves {
-            pressure_pa,
-            count,
-            angle_rad,
-            width_rad,
-        } => {
-            if !(1..=8).contains(&count) {
-                return Err(invalid("groove_count", count as f64, "must be in 1..=8"));
-            }
-            if !angle_rad.is_finite() {
-                return Err(invalid("groove_angle", angle_rad, "must be finite"));
-            }
-            // Equally spaced: they overlap (or leave no land) once w ≥ 2π/count.
-            if !(width_rad > 0.0 && width_rad < std::f64::consts::TAU / count as f64) {
-                return Err(invalid(
-                    "groove_width",
-                    width_rad,
-                    "must be > 0 and less than 2π/groove_count (grooves may not overlap)",
-                ));
-            }
-            pressure_pa
+    if let Supply::AxialGrooves {
+        count,
+        angle_rad,
+        width_rad,
+        ..
+    } = *supply
+    {
+        if !(1..=8).contains(&count) {
+            return Err(invalid("groove_count", count as f64, "must be in 1..=8"));
         }
-    };
+        if !angle_rad.is_finite() {
+            return Err(invalid("groove_angle", angle_rad, "must be finite"));
+        }
+        // Equally spaced: they overlap (or leave no land) once w ≥ 2π/count.
+        if !(width_rad > 0.0 && width_rad < std::f64::consts::TAU / count as f64) {
+            return Err(invalid(
+                "groove_width",
+                width_rad,
+                "must be > 0 and less than 2π/groove_count (grooves may not overlap)",
+            ));
+        }
+    }
+    let pressure = supply.pressure_pa();
     if !(pressure.is_finite() && pressure >= 0.0) {
         return Err(invalid(
             "supply_pressure",

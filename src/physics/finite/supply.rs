@@ -44,25 +44,18 @@ impl Arcs {
     /// after the first call).
     pub fn rebuild(&mut self, supply: &Supply, dir: Direction2) {
         self.arcs.clear();
-        let phi = dir.sin_phi.atan2(dir.cos_phi);
+        self.pressure_pa = supply.pressure_pa();
+        self.fixed_in_bearing = matches!(supply, Supply::AxialGrooves { .. });
         match *supply {
-            Supply::None => {
-                self.pressure_pa = 0.0;
-                self.fixed_in_bearing = false;
-            }
-            Supply::MaxFilmLine { pressure_pa } => {
-                self.pressure_pa = pressure_pa;
-                self.fixed_in_bearing = false;
-                self.arcs.push((0.0, 0.0));
-            }
+            Supply::None => {}
+            Supply::MaxFilmLine { .. } => self.arcs.push((0.0, 0.0)),
             Supply::AxialGrooves {
-                pressure_pa,
                 count,
                 angle_rad,
                 width_rad,
+                ..
             } => {
-                self.pressure_pa = pressure_pa;
-                self.fixed_in_bearing = true;
+                let phi = dir.sin_phi.atan2(dir.cos_phi);
                 for i in 0..count {
                     let centre_theta = angle_rad + TAU * i as f64 / count as f64;
                     // ψ = θ − φ − π (docs/theory.md section 1).
