@@ -449,18 +449,19 @@ impl Finite {
             // e_t: |e| ∂F/∂e_t = J F − (∂F/∂v) J v, J the 90° rotation. This includes the mesh
             // turning, so it is the exact derivative of what `evaluate` returns.
             // Grooves fixed in the bearing break that symmetry: turning e by dφ also moves
-            // them by −dφ through the mesh, which adds −∂F/∂(shift).
+            // them through the mesh, which adds (dψ_arc/dφ) ∂F/∂(shift).
             let f = output.force_n;
             let v = kinematics.velocity_m_s;
             let jf = Vector2::new(-f.y, f.x);
             let jv = Vector2::new(-v.y, v.x);
-            let shift = if self.inner.arcs.fixed_in_bearing {
+            let shift_per_turn = self.inner.arcs.shift_per_turn;
+            let shift = if shift_per_turn != 0.0 {
                 let d_shift = d(Direction::SupplyShift);
-                rot * Vector2::new(d_shift[0], d_shift[1])
+                rot * Vector2::new(d_shift[0], d_shift[1]) * shift_per_turn
             } else {
                 Vector2::zeros()
             };
-            (jf - dfdv * jv - shift) / frame.e_r
+            (jf - dfdv * jv + shift) / frame.e_r
         } else {
             let d_et = d(Direction::TangentialFixedMesh);
             rot * Vector2::new(d_et[0], d_et[1])

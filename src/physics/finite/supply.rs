@@ -34,9 +34,11 @@ pub(super) struct Arcs {
     pub pressure_pa: f64,
     /// (start ψ in [0, 2π), width) of each arc [rad].
     arcs: Vec<(f64, f64)>,
-    /// Grooves fixed in the bearing: they move in ψ when the line of centres turns, so the
-    /// tangential stiffness needs their shift (Direction::SupplyShift).
-    pub fixed_in_bearing: bool,
+    /// dψ_arc/dφ: how far the arcs move through the mesh per radian the line of centres
+    /// turns. −1 for grooves fixed in the bearing on a mesh that turns with the line of
+    /// centres, 0 for the max-film line; the tangential stiffness adds this times
+    /// ∂F/∂(shift) (Direction::SupplyShift). (A mesh fixed in the bearing would swap them.)
+    pub shift_per_turn: f64,
 }
 
 impl Arcs {
@@ -45,7 +47,11 @@ impl Arcs {
     pub fn rebuild(&mut self, supply: &Supply, dir: Direction2) {
         self.arcs.clear();
         self.pressure_pa = supply.pressure_pa();
-        self.fixed_in_bearing = matches!(supply, Supply::AxialGrooves { .. });
+        self.shift_per_turn = if matches!(supply, Supply::AxialGrooves { .. }) {
+            -1.0
+        } else {
+            0.0
+        };
         match *supply {
             Supply::None => {}
             Supply::MaxFilmLine { .. } => self.arcs.push((0.0, 0.0)),
