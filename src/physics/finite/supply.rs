@@ -17,8 +17,7 @@
 
 use super::assemble::{cell, Columns, Direction};
 use super::field::Direction2;
-use super::mesh::AxialMesh;
-use super::mesh::ThetaMesh;
+use super::mesh::{AxialMesh, ThetaMesh};
 use crate::physics::Supply;
 use std::f64::consts::{PI, TAU};
 
@@ -175,7 +174,8 @@ pub(super) fn impose(
         coef.g[cut.link] = 0.0;
     }
     for k in (0..n).filter(|&k| layout.prescribed[k]) {
-        // The cell's axial diagonal scale (d_k · 2/Δz ... 4/Δz), always > 0.
+        // Any s > 0 gives p = p_supply; one of the size of the cell's own axial diagonal
+        // keeps the scales the solver's tolerances see unchanged.
         coef.supply[k] = 4.0 * coef.d[k] / dz;
         coef.d[k] = 0.0;
         coef.beta[k] = 0.0;
