@@ -228,7 +228,7 @@
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="side_flow" valueReference="57" description="Finite model: oil flow leaving the film through both ends (0 for the short-bearing models)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="side_flow" valueReference="57" description="Oil flow leaving the film through both ends (net; the short-bearing models through their pressure zone)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s"/>
     </ScalarVariable>
     <!-- index 39 -->

@@ -417,3 +417,47 @@ fn friction_torque_and_power_match_shear_integrals() {
         }
     }
 }
+
+/// Side flow of the short-bearing models. Gümbel in steady rotation: the half film ψ ∈ [0, π]
+/// with G = −6μcεω sin ψ leaks Q = R L/(12μ) ∫₀^π −G dψ = R L c ε ω (the classic short-bearing
+/// side leakage ε U c L, U = Rω). Sommerfeld: the full film's net end flow is 0. Dynamic, with
+/// squeeze: the finite-volume model without its circumferential flow term solves the same
+/// short-bearing equation with p ≥ 0 column by column, and its side flow (from its own face
+/// fluxes) must agree.
+#[test]
+fn side_flow_of_the_short_bearing_models() {
+    use lubejoint::physics::{Cavitation, Finite, FiniteOptions};
+    let g = geometry();
+    let (r, l, c) = (g.radius_m(), g.length_m, g.clearance_m);
+    let (eps, omega) = (0.6, 250.0);
+    let steady = state(eps, 0.3, 0.0, 0.0, omega);
+    let gumbel = Gumbel::new(g).unwrap().evaluate(&steady).unwrap();
+    let expected = r * l * c * eps * omega;
+    assert!(
+        (gumbel.side_flow_m3_s / expected - 1.0).abs() < 1e-12,
+        "Gümbel {} vs {expected}",
+        gumbel.side_flow_m3_s
+    );
+    let sommerfeld = Sommerfeld::new(g).unwrap().evaluate(&steady).unwrap();
+    assert!(sommerfeld.side_flow_m3_s.abs() < 1e-12 * expected);
+
+    let moving = state(0.5, 2.0, 40.0, -30.0, omega);
+    let dynamic = Dynamic::new(g, Quadrature::Exact)
+        .unwrap()
+        .evaluate(&moving)
+        .unwrap();
+    let options = FiniteOptions {
+        n_theta: 2000,
+        n_z: 8,
+        cavitation: Cavitation::Reynolds,
+        circumferential_flow: false,
+        ..FiniteOptions::default()
+    };
+    let fvm = Finite::new(g, options).unwrap().evaluate(&moving).unwrap();
+    let relative = fvm.side_flow_m3_s / dynamic.side_flow_m3_s - 1.0;
+    println!(
+        "Dynamic {:.6e}, FVM {:.6e}: {relative:.1e}",
+        dynamic.side_flow_m3_s, fvm.side_flow_m3_s
+    );
+    assert!(relative.abs() < 1e-5, "{relative}");
+}

@@ -126,7 +126,7 @@ pub struct FilmOutput {
     pub friction_torque_n_m: f64,
     /// Power dissipated in the film by shear [W] (≥ 0).
     pub power_loss_w: f64,
-    /// Flow leaving the film through both ends [m³/s] (0 where a model does not compute it).
+    /// Net flow leaving the film through both ends [m³/s].
     #[serde(default)]
     pub side_flow_m3_s: f64,
     /// Flow entering the film through the oil supply [m³/s] (0 without a supply).

@@ -316,7 +316,7 @@ pub const VARIABLES: &[Variable] = &[
         SIDE_FLOW,
         Some(&M3_PER_S),
         INPUTS,
-        "Finite model: oil flow leaving the film through both ends (0 for the short-bearing models)",
+        "Oil flow leaving the film through both ends (net; the short-bearing models through their pressure zone)",
     ),
     output(
         "supply_flow",

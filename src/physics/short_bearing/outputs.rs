@@ -95,10 +95,24 @@ pub(crate) fn assemble(
         // The Poiseuille part is a non-negative integral analytically; max() only removes a
         // rounding-level negative value.
         power_loss_w: couette_n_m_s * omega * omega + poiseuille_w.max(0.0),
-        // The short-bearing models have no supply; their side flow is not computed.
-        side_flow_m3_s: 0.0,
+        side_flow_m3_s: side_flow(geometry, frame, zone),
+        // The short-bearing models have no supply.
         supply_flow_m3_s: 0.0,
     }
+}
+
+/// Flow out of both ends through the model's pressure zone ψ1 → ψ2. With p = G(z² − L²/4)/(2h³)
+/// the end flux −(h³/12μ) ∂z p R dψ at z = ±L/2 is −G L R/(24μ) dψ at each end, and
+/// G = 6μc (a cos ψ + b sin ψ), so Q = (R L c/2) ∫ −(a cos ψ + b sin ψ) dψ over the zone
+/// (0 for the full Sommerfeld film, whose negative pressures draw in what the rest expels).
+fn side_flow(geometry: &BearingGeometry, frame: &Frame<f64>, zone: &Zone) -> f64 {
+    let (r, l, c) = (
+        geometry.radius_m(),
+        geometry.length_m,
+        geometry.clearance_m,
+    );
+    let ((c1, s1), (c2, s2)) = (zone.start, zone.end);
+    0.5 * r * l * c * (frame.b * (c2 - c1) - frame.a * (s2 - s1))
 }
 
 /// θ ∈ [0, 2π) of the point ψ: θ = ψ + φ + π, i.e. the direction −(cosψ u + sinψ t).
