@@ -55,8 +55,8 @@ pub(super) enum Direction {
     RadialVelocity,
     TangentialVelocity,
     Omega,
-    /// The supply arcs moving by +1 rad in ψ, everything else fixed (supply.rs; grooves fixed
-    /// in the bearing move so in the mesh when the line of centres turns).
+    /// The supply arcs moving by +1 rad in ψ, everything else fixed (supply.rs: grooves fixed
+    /// in the bearing move through a mesh that turns with the line of centres).
     SupplyShift,
 }
 

@@ -70,7 +70,9 @@ pub(super) struct State<'a> {
 ///   T = −μωR³L·2π/√(c² − |e|²) − (e_x F_y − e_y F_x)/2.
 /// Power loss: the viscous dissipation of the same profile, ∫∫[μω²R²/h + h³|∇p|²/(12μ)] dA
 /// = μω²R³L·2π/√(c² − |e|²) + R/(12μ)·pᵀA p (the discrete Dirichlet energy), ≥ 0 by
-/// construction; for the complementarity solution it equals −Tω − F·v (energy balance).
+/// construction; for the complementarity solution it equals −Tω − F·v (energy balance; a
+/// supply at a pressure above zero adds the work it does, and its grooves' own dissipation
+/// is not counted).
 pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput {
     let g = state.geometry;
     let (r, l, c, mu) = (g.radius_m(), g.length_m, g.clearance_m, g.viscosity_pa_s);
