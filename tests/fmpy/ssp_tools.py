@@ -8,8 +8,8 @@ from xml.etree import ElementTree
 import master
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
-SOURCE_SSD = ROOT / "ssp" / "SliderCrankBearing.ssd"
-SOURCE_SSV = ROOT / "ssp" / "SliderCrankBearing.ssv"
+SOURCE_SSD = ROOT / "modelDescription" / "SliderCrankBearing.ssd"
+SOURCE_SSV = ROOT / "modelDescription" / "SliderCrankBearing.ssv"
 SSD_ENTRY = "SystemStructure.ssd"
 SSV_ENTRY = "resources/SliderCrankBearing.ssv"
 OMS = "{https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd}"

@@ -1,5 +1,5 @@
 """The coupled system's SSP as `cargo xtask fmu` ships it (fmu-build/SliderCrankBearing.ssp:
-ssp/SliderCrankBearing.ssd and .ssv with the built FMUs), run by fmpy.ssp.simulate_ssp.
+modelDescription/SliderCrankBearing.ssd and .ssv with the built FMUs), run by fmpy.ssp.simulate_ssp.
 
 What fmpy 0.3.32's SSP master does (read from fmpy/ssp/simulation.py; see README.md):
   * fixed step only; each step every component gets its inputs from the connectors, steps

@@ -1,6 +1,6 @@
 //! The coupled system as an SSP 1.0 archive, `fmu-build/SliderCrankBearing.ssp`: the committed
-//! `ssp/SliderCrankBearing.ssd` (as `SystemStructure.ssd`) and its parameter set
-//! `ssp/SliderCrankBearing.ssv`, with the FMUs the SSD names, fresh from `cargo xtask fmu`.
+//! `modelDescription/SliderCrankBearing.ssd` (as `SystemStructure.ssd`) and its parameter set
+//! `modelDescription/SliderCrankBearing.ssv`, with the FMUs the SSD names, fresh from `cargo xtask fmu`.
 //!
 //! Before packing, the parameter set is checked against the FMUs' model descriptions, so that
 //! what a tool applies from it is what we meant: every name is `<component>.<parameter>` of a
@@ -30,11 +30,11 @@ pub fn write_ssp(out_dir: &Path, fmus: &[BuiltFmu]) -> Result<PathBuf> {
     let read = |path: PathBuf| {
         fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
     };
-    let ssd_path = root().join("ssp").join(format!("{NAME}.ssd"));
+    let ssd_path = root().join("modelDescription").join(format!("{NAME}.ssd"));
     let ssd_text = read(ssd_path.clone())?;
     let ssd = parse(&ssd_text, &ssd_path)?;
     let ssv_entry = format!("resources/{NAME}.ssv");
-    let ssv_path = root().join("ssp").join(format!("{NAME}.ssv"));
+    let ssv_path = root().join("modelDescription").join(format!("{NAME}.ssv"));
     let ssv_text = read(ssv_path.clone())?;
     let ssv = parse(&ssv_text, &ssv_path)?;
 
