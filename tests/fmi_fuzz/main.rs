@@ -151,9 +151,19 @@ fn every_bit_flip_of_a_serialized_state_is_refused_or_harmless() {
         "LUBEJOINT_FUZZ_CALL_TIMEOUT_S",
         20,
     )));
-    let configurations: [(usize, &[(&str, i32)]); 4] = [
+    let configurations: [(usize, &[(&str, i32)]); 5] = [
         (BEARING, &[]),
         (BEARING, &[("model", 4), ("n_theta", 12), ("n_z", 6)]),
+        (
+            BEARING,
+            &[
+                ("model", 4),
+                ("n_theta", 12),
+                ("n_z", 6),
+                ("supply", 3),
+                ("groove_count", 3),
+            ],
+        ),
         (BEARING, &[("quadrature", 2), ("quadrature_points", 50)]),
         (1, &[]),
     ];
