@@ -110,6 +110,7 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
     let points = s.int(t, "quadrature_points");
     let (n_theta, n_z) = (s.int(t, "n_theta"), s.int(t, "n_z"));
     let cavitation = s.int(t, "cavitation");
+    let (mesh, accuracy) = (s.int(t, "mesh"), s.real(t, "accuracy"));
     let supply = s.int(t, "supply");
     let supply_pa = s.real(t, "supply_pressure");
     let grooves = s.int(t, "groove_count");
@@ -128,6 +129,8 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
         && within(model as f64, 1.0, 4.0)
         && within(rule as f64, 1.0, 2.0)
         && within(cavitation as f64, 1.0, 2.0)
+        && within(mesh as f64, 1.0, 3.0)
+        && within(accuracy, 1e-4, 0.1)
         && within(points as f64, 1.0, 100_000.0)
         && n_theta >= 4
         && n_z >= 4
@@ -141,7 +144,9 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
             && within(c, 1e-7, 1e-3)
             && c <= 0.1 * d
             && within(mu, 1e-4, 10.0)
-            && (model != 4 || n_theta * n_z <= 4096)
+            // The adaptive mesh (mesh 1) takes its cells from the accuracy: at 0.005 and
+            // above it has at most about 2 600.
+            && (model != 4 || if mesh == 1 { accuracy >= 0.005 } else { n_theta * n_z <= 4096 })
             && supply_pa <= 1e9
     })
 }
