@@ -426,7 +426,7 @@ fn friction_torque_and_power_match_shear_integrals() {
 /// fluxes) must agree.
 #[test]
 fn side_flow_of_the_short_bearing_models() {
-    use lubejoint::physics::{Cavitation, Finite, FiniteOptions};
+    use lubejoint::physics::{Cavitation, Finite, FiniteMesh, FiniteOptions};
     let g = geometry();
     let (r, l, c) = (g.radius_m(), g.length_m, g.clearance_m);
     let (eps, omega) = (0.6, 250.0);
@@ -451,6 +451,7 @@ fn side_flow_of_the_short_bearing_models() {
         n_z: 8,
         cavitation: Cavitation::Reynolds,
         circumferential_flow: false,
+        mesh: FiniteMesh::Uniform,
         ..FiniteOptions::default()
     };
     let fvm = Finite::new(g, options).unwrap().evaluate(&moving).unwrap();
