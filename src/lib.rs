@@ -13,3 +13,7 @@ pub mod fmi2;
 pub mod fmus;
 pub mod mechanism;
 pub mod physics;
+
+// The exported fmi2Instantiate serves the FMUs of this registry (the only place that joins the
+// generic layer and the concrete FMUs).
+export_fmi2!(fmus::REGISTRY);

@@ -1,7 +1,10 @@
 //! fmi2Get/SetXXX and fmi2GetDirectionalDerivative on an [`Instance`]: which variable may be
 //! read or written in which state (FMI 2.0 CS state table and its footnotes).
+#![forbid(unsafe_code)]
 
-use super::instance::{Instance, Phase, Status, READABLE, WRITABLE};
+use super::instance::{Instance, Status};
+use super::logging::Level;
+use super::machine::Phase;
 use super::model::ModelObject;
 use super::variables::{Access, Causality, ValueRef, Variability, Variable};
 use Phase::*;
@@ -10,87 +13,97 @@ impl Instance {
     /// The variable `vr` of family `access`, if this call may read (or write) it now.
     fn check_access(
         &mut self,
-        func: &str,
         access: Access,
         vr: ValueRef,
         write: bool,
     ) -> Result<&'static Variable, Status> {
         let Some(variable) = self.info().variable(access, vr) else {
-            return Err(self.fail(
-                func,
-                &format!("no {access:?} variable has value reference {vr}"),
-            ));
+            return Err(self.fail(&format!(
+                "no {access:?} variable has value reference {vr}"
+            )));
         };
         if write && !may_set(variable, self.phase) {
             let message = format!(
                 "{} ({:?}, {:?}) cannot be set in state {:?}",
                 variable.name, variable.causality, variable.variability, self.phase
             );
-            return Err(self.fail(func, &message));
+            return Err(self.fail(&message));
         }
         Ok(variable)
     }
 
-    /// Shared body of the four fmi2GetXXX.
-    pub fn get_values<T>(
+    /// Shared body of the four fmi2GetXXX. `T: Recorded` keeps the Real values handed out, so
+    /// that after a discarded step a variable the model cannot compute at the failed inputs
+    /// is answered with fmi2Warning and its last value instead of an error.
+    pub fn get_values<T: Recorded>(
         &mut self,
-        func: &str,
         access: Access,
         vrs: &[ValueRef],
         out: &mut [T],
         get: impl Fn(&mut dyn ModelObject, ValueRef) -> Result<T, String>,
     ) -> Status {
-        if let Err(status) = self.require(func, READABLE) {
-            return status;
-        }
         // Every reference is checked before the model prepares for them (no allocation on
         // this per-step path: the lookups are repeated below, a binary search each).
         for &vr in vrs {
-            if let Err(status) = self.check_access(func, access, vr, false) {
+            if let Err(status) = self.check_access(access, vr, false) {
                 return status;
             }
         }
-        if let Err(status) = self.call_model(func, |m| m.prepare_get(access, vrs)) {
+        if let Err(status) = self.call_model(|m| m.prepare_get(access, vrs)) {
             return status;
         }
+        let mut status = Status::Ok;
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let variable = match self.check_access(func, access, vr, false) {
+            let variable = match self.check_access(access, vr, false) {
                 Ok(variable) => variable,
                 Err(status) => return status,
             };
-            match self.call_model(func, |m| get(m, vr)) {
-                Ok(Ok(value)) => *slot = value,
+            let index = self.info().index_of(access, vr).expect("checked") - 1;
+            match self.call_model(|m| get(m, vr)) {
+                Ok(Ok(value)) => {
+                    value.record(&mut self.last_reals[index]);
+                    *slot = value;
+                }
                 Ok(Err(message)) => {
-                    return self.fail(func, &format!("{}: {message}", variable.name))
+                    let last = T::recall(self.last_reals[index]);
+                    match last {
+                        Some(value) if self.phase() == Phase::StepFailed => {
+                            self.report(
+                                Level::Warning,
+                                &format!(
+                                    "{}: {message}; after the discarded step this is its last                                      valid value, {}",
+                                    variable.name,
+                                    value.describe()
+                                ),
+                            );
+                            *slot = value;
+                            status = Status::Warning;
+                        }
+                        _ => return self.fail(&format!("{}: {message}", variable.name)),
+                    }
                 }
                 Err(status) => return status,
             }
         }
-        Status::Ok
+        status
     }
 
     /// Shared body of the four fmi2SetXXX.
     pub fn set_values<T: Copy>(
         &mut self,
-        func: &str,
         access: Access,
         vrs: &[ValueRef],
         values: &[T],
         set: impl Fn(&mut dyn ModelObject, ValueRef, T) -> Result<(), String>,
     ) -> Status {
-        if let Err(status) = self.require(func, WRITABLE) {
-            return status;
-        }
         for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = match self.check_access(func, access, vr, true) {
+            let variable = match self.check_access(access, vr, true) {
                 Ok(variable) => variable,
                 Err(status) => return status,
             };
-            match self.call_model(func, |m| set(m, vr, value)) {
+            match self.call_model(|m| set(m, vr, value)) {
                 Ok(Ok(())) => {}
-                Ok(Err(message)) => {
-                    return self.fail(func, &format!("{}: {message}", variable.name))
-                }
+                Ok(Err(message)) => return self.fail(&format!("{}: {message}", variable.name)),
                 Err(status) => return status,
             }
         }
@@ -104,12 +117,8 @@ impl Instance {
         seed: &[f64],
         out: &mut [f64],
     ) -> Status {
-        const F: &str = "fmi2GetDirectionalDerivative";
-        if let Err(status) = self.require(F, READABLE) {
-            return status;
-        }
         if !self.info().provides_directional_derivative {
-            return self.fail(F, "not provided (providesDirectionalDerivative = false)");
+            return self.fail("not provided (providesDirectionalDerivative = false)");
         }
         for (&vr, wanted) in unknowns
             .iter()
@@ -120,13 +129,13 @@ impl Instance {
                 Some(v) if v.causality == wanted => {}
                 _ => {
                     let message = format!("value reference {vr} is not a Real {wanted:?}");
-                    return self.fail(F, &message);
+                    return self.fail(&message);
                 }
             }
         }
-        match self.call_model(F, |m| m.directional_derivative(unknowns, knowns, seed, out)) {
+        match self.call_model(|m| m.directional_derivative(unknowns, knowns, seed, out)) {
             Ok(Ok(())) => Status::Ok,
-            Ok(Err(message)) => self.fail(F, &message),
+            Ok(Err(message)) => self.fail(&message),
             Err(status) => status,
         }
     }
@@ -143,3 +152,30 @@ fn may_set(variable: &Variable, phase: Phase) -> bool {
         _ => false,
     }
 }
+
+/// A value type of fmi2GetXXX, as far as the last-value record is concerned: only Reals are
+/// computed (the other types are parameters, which never fail to read).
+pub trait Recorded: Sized {
+    fn record(&self, _slot: &mut Option<f64>) {}
+    fn recall(_slot: Option<f64>) -> Option<Self> {
+        None
+    }
+    fn describe(&self) -> String {
+        String::new()
+    }
+}
+
+impl Recorded for f64 {
+    fn record(&self, slot: &mut Option<f64>) {
+        *slot = Some(*self);
+    }
+    fn recall(slot: Option<f64>) -> Option<Self> {
+        slot
+    }
+    fn describe(&self) -> String {
+        format!("{self:e}")
+    }
+}
+
+impl Recorded for i32 {}
+impl Recorded for String {}

@@ -1,55 +1,23 @@
 //! One FMU instance: the FMI 2.0 co-simulation state machine around a [`ModelObject`].
 //!
-//! Everything here is safe Rust; `abi` turns C pointers into slices before calling in. Every
-//! call that returns fmi2Error logs why and moves the instance to the Error state, as the
-//! standard prescribes (afterwards only getters for debugging, fmi2Reset, fmi2SetFMUstate and
+//! Everything here is safe Rust; `abi` turns C pointers into slices before calling in, through
+//! [`Instance::call`], which checks the state table of [`super::machine`] first. Every call
+//! that returns fmi2Error logs why and moves the instance to the Error state, as the standard
+//! prescribes (afterwards only getters for debugging, fmi2Reset, fmi2SetFMUstate and
 //! fmi2FreeInstance are allowed).
+#![forbid(unsafe_code)]
 
 use super::logging::{Category, Level, Logger};
-use super::model::{ModelObject, StepError};
+use super::machine::{Function, Phase};
+use super::model::{Experiment, ModelObject, StepError};
 use super::variables::ModelInfo;
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
+use super::state::SavedState;
+use std::collections::HashMap;
 use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
-
-/// The states of FMI 2.0 section 4.2.4 that a synchronous slave can be in (it never returns
-/// fmi2Pending, so stepInProgress and stepCanceled do not occur).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Phase {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-    Fatal,
-}
-
 use Phase::*;
-
-/// Every state but Fatal (the functions the standard allows "always but after fmi2Fatal").
-pub const NOT_FATAL: &[Phase] = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
-/// Where fmi2GetXXX and fmi2GetDirectionalDerivative may be called (Error: for debugging).
-pub const READABLE: &[Phase] = &[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
-/// Where fmi2SetXXX may be called at all (which variables: see `may_set`).
-pub const WRITABLE: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
-/// Where the fmi2GetXXXStatus functions may be called.
-pub const STATUS_READABLE: &[Phase] = &[StepComplete, StepFailed, Terminated];
 
 /// Result of an FMI call, converted to fmi2Status at the ABI.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -103,30 +71,57 @@ pub struct Instance {
     pub(super) phase: Phase,
     pub(super) clock: Clock,
     pub(super) logger: Logger,
+    /// The fmi2 function being served, for the log messages and the state check.
+    function: Function,
     resource_dir: Option<PathBuf>,
     /// Backing store for the pointers fmi2GetString hands out (valid until the next call).
     pub(super) strings: Vec<CString>,
-    /// Addresses of the FMU states this instance created and has not freed, so a foreign or
-    /// stale pointer is rejected instead of dereferenced.
-    pub(super) states: HashSet<usize>,
+    /// The FMU states this instance created and has not freed, by handle (see `state.rs`).
+    pub(super) states: HashMap<usize, Box<SavedState>>,
+    /// The last value fmi2GetReal handed out for each Real variable (by table index): what a
+    /// master reads after a discarded step when the model cannot compute a variable at the
+    /// inputs that failed (FMI 2.0 lets it read them then "for debugging").
+    pub(super) last_reals: Vec<Option<f64>>,
 }
 
 impl Instance {
     pub fn new(model: Box<dyn ModelObject>, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
+        let variable_count = model.info().variables.len();
         Self {
             magic: INSTANCE_MAGIC,
             model,
             phase: Instantiated,
             clock: Clock::new(),
             logger,
+            function: Function::FreeInstance,
             resource_dir,
             strings: Vec::new(),
-            states: HashSet::new(),
+            states: HashMap::new(),
+            last_reals: vec![None; variable_count],
         }
     }
 
     pub fn info(&self) -> &'static ModelInfo {
         self.model.info()
+    }
+
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Serves one fmi2 call: refuses it unless the state table allows it in the current
+    /// state, then runs `body`.
+    pub fn call(&mut self, function: Function, body: impl FnOnce(&mut Self) -> Status) -> Status {
+        self.function = function;
+        if function.allows(self.phase) {
+            return body(self);
+        }
+        if self.phase == Fatal {
+            // After fmi2Fatal nothing may be called but fmi2FreeInstance; say so, stay Fatal.
+            return self.fatal("called after fmi2Fatal; only fmi2FreeInstance is allowed");
+        }
+        let message = function.refusal(self.phase);
+        self.fail(&message)
     }
 
     pub fn log(&self, level: Level, message: &str) {
@@ -139,9 +134,14 @@ impl Instance {
         }
     }
 
-    /// Logs `func: message` and enters the Error state (Fatal stays Fatal).
-    pub fn fail(&mut self, func: &str, message: &str) -> Status {
-        self.log(Level::Error, &format!("{func}: {message}"));
+    /// Logs `message` under the current function's name, at `level`.
+    pub fn report(&self, level: Level, message: &str) {
+        self.log(level, &format!("{}: {message}", self.function.name()));
+    }
+
+    /// Logs `function: message` and enters the Error state (Fatal stays Fatal).
+    pub fn fail(&mut self, message: &str) -> Status {
+        self.report(Level::Error, message);
         if self.phase != Fatal {
             self.phase = Error;
         }
@@ -149,59 +149,41 @@ impl Instance {
     }
 
     /// Marks the instance unusable after a failure inside the layer itself.
-    pub fn fatal(&mut self, func: &str, message: &str) -> Status {
+    pub fn fatal(&mut self, message: &str) -> Status {
         self.phase = Fatal;
-        self.log(Level::Fatal, &format!("{func}: {message}"));
+        self.report(Level::Fatal, message);
         Status::Fatal
-    }
-
-    /// Fails unless the instance is in one of `allowed`.
-    pub fn require(&mut self, func: &str, allowed: &[Phase]) -> Result<(), Status> {
-        if allowed.contains(&self.phase) {
-            return Ok(());
-        }
-        if self.phase == Fatal {
-            // After fmi2Fatal nothing may be called but fmi2FreeInstance; say so, stay Fatal.
-            return Err(self.fatal(
-                func,
-                "called after fmi2Fatal; only fmi2FreeInstance is allowed",
-            ));
-        }
-        let message = format!(
-            "not allowed in state {:?} (allowed in {allowed:?})",
-            self.phase
-        );
-        Err(self.fail(func, &message))
     }
 
     /// Runs model code, turning a panic into fmi2Error: the model may be half-updated, so the
     /// instance goes to Error, from which fmi2Reset or fmi2SetFMUstate replace the model whole.
-    pub fn call_model<T>(
-        &mut self,
-        func: &str,
-        f: impl FnOnce(&mut dyn ModelObject) -> T,
-    ) -> Result<T, Status> {
+    pub fn call_model<T>(&mut self, f: impl FnOnce(&mut dyn ModelObject) -> T) -> Result<T, Status> {
         match catch_unwind(AssertUnwindSafe(|| f(self.model.as_mut()))) {
             Ok(value) => Ok(value),
             Err(payload) => {
                 let message = format!("model panicked: {}", panic_message(payload.as_ref()));
-                Err(self.fail(func, &message))
+                Err(self.fail(&message))
             }
+        }
+    }
+
+    /// Model code whose error message fails the call.
+    fn run_model(&mut self, f: impl FnOnce(&mut dyn ModelObject) -> Result<(), String>) -> Status {
+        match self.call_model(f) {
+            Ok(Ok(())) => Status::Ok,
+            Ok(Err(message)) => self.fail(&message),
+            Err(status) => status,
         }
     }
 
     // ---------------------------------------------------------------- life cycle
 
     pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Status {
-        const F: &str = "fmi2SetDebugLogging";
-        if let Err(status) = self.require(F, NOT_FATAL) {
-            return status;
-        }
         let mut categories = Vec::with_capacity(names.len());
         for name in names {
             match Category::from_name(name) {
                 Some(category) => categories.push(category),
-                None => return self.fail(F, &format!("unknown log category '{name}'")),
+                None => return self.fail(&format!("unknown log category '{name}'")),
             }
         }
         self.logger.set(on, &categories);
@@ -214,19 +196,19 @@ impl Instance {
         start_time_s: f64,
         stop_time_s: Option<f64>,
     ) -> Status {
-        const F: &str = "fmi2SetupExperiment";
-        if let Err(status) = self.require(F, &[Instantiated]) {
-            return status;
-        }
         if !start_time_s.is_finite() {
-            return self.fail(F, &format!("startTime = {start_time_s} is not finite"));
+            return self.fail(&format!("startTime = {start_time_s} is not finite"));
         }
         if let Some(stop) = stop_time_s {
             if stop.is_nan() || stop < start_time_s {
-                return self.fail(
-                    F,
-                    &format!("stopTime = {stop} < startTime = {start_time_s}"),
-                );
+                return self.fail(&format!("stopTime = {stop} < startTime = {start_time_s}"));
+            }
+        }
+        if let Some(tolerance) = tolerance {
+            if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0) {
+                return self.fail(&format!(
+                    "tolerance = {tolerance} (toleranceDefined = true) must be in (0, 1)"
+                ));
             }
         }
         self.clock = Clock {
@@ -241,24 +223,16 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2EnterInitializationMode";
-        if let Err(status) = self.require(F, &[Instantiated]) {
-            return status;
-        }
         let mut status = Status::Ok;
         if !self.clock.experiment_set_up {
-            self.log(
+            self.report(
                 Level::Warning,
-                &format!(
-                    "{F}: fmi2SetupExperiment was not called; using startTime = 0 and no stopTime"
-                ),
+                "fmi2SetupExperiment was not called; using startTime = 0 and no stopTime",
             );
             status = Status::Warning;
         }
-        match self.call_model(F, |m| m.enter_initialization()) {
-            Ok(Ok(())) => {}
-            Ok(Err(message)) => return self.fail(F, &message),
-            Err(status) => return status,
+        if self.run_model(|m| m.enter_initialization()) != Status::Ok {
+            return Status::Error;
         }
         self.phase = InitializationMode;
         self.event("entered initialization mode");
@@ -266,14 +240,13 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2ExitInitializationMode";
-        if let Err(status) = self.require(F, &[InitializationMode]) {
-            return status;
-        }
-        match self.call_model(F, |m| m.exit_initialization()) {
-            Ok(Ok(())) => {}
-            Ok(Err(message)) => return self.fail(F, &message),
-            Err(status) => return status,
+        let experiment = Experiment {
+            start_time_s: self.clock.start_time_s,
+            stop_time_s: self.clock.stop_time_s,
+            tolerance: self.clock.tolerance,
+        };
+        if self.run_model(|m| m.exit_initialization(&experiment)) != Status::Ok {
+            return Status::Error;
         }
         self.phase = StepComplete;
         self.event("initialization done");
@@ -281,10 +254,6 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Status {
-        const F: &str = "fmi2Terminate";
-        if let Err(status) = self.require(F, &[StepComplete, StepFailed]) {
-            return status;
-        }
         self.phase = Terminated;
         self.event("terminated");
         Status::Ok
@@ -293,17 +262,14 @@ impl Instance {
     /// Back to the state right after fmi2Instantiate: start values, no experiment. The logging
     /// switches are the master's choice and stay as they are; so do the FMU states.
     pub fn reset(&mut self) -> Status {
-        const F: &str = "fmi2Reset";
-        if let Err(status) = self.require(F, NOT_FATAL) {
-            return status;
-        }
-        match self.call_model(F, |m| m.fresh()) {
+        match self.call_model(|m| m.fresh()) {
             Ok(fresh) => self.model = fresh,
             Err(status) => return status,
         }
         self.clock = Clock::new();
         self.phase = Instantiated;
         self.strings.clear();
+        self.last_reals.fill(None);
         self.event("reset to the instantiated state with start values");
         Status::Ok
     }
@@ -315,23 +281,19 @@ impl Instance {
     // ---------------------------------------------------------------- stepping
 
     pub fn do_step(&mut self, time_s: f64, step_s: f64) -> Status {
-        const F: &str = "fmi2DoStep";
-        if let Err(status) = self.require(F, &[StepComplete]) {
-            return status;
-        }
         if !time_s.is_finite() || !step_s.is_finite() || step_s <= 0.0 {
             let message = format!(
                 "currentCommunicationPoint = {time_s}, communicationStepSize = {step_s}: \
                  both must be finite and the step > 0"
             );
-            return self.fail(F, &message);
+            return self.fail(&message);
         }
         if !(time_s + step_s).is_finite() {
             let message = format!(
                 "currentCommunicationPoint + communicationStepSize = {time_s} + {step_s} \
                  overflows"
             );
-            return self.fail(F, &message);
+            return self.fail(&message);
         }
         let tolerance = self.clock.tolerance_s(step_s);
         if (time_s - self.clock.time_s).abs() > tolerance {
@@ -339,7 +301,7 @@ impl Instance {
                 "currentCommunicationPoint = {time_s} does not match the instance's time {}",
                 self.clock.time_s
             );
-            return self.fail(F, &message);
+            return self.fail(&message);
         }
         if let Some(stop) = self.clock.stop_time_s {
             if time_s + step_s > stop + tolerance {
@@ -347,10 +309,10 @@ impl Instance {
                     "step to {} goes past stopTime = {stop} (fmi2SetupExperiment)",
                     time_s + step_s
                 );
-                return self.fail(F, &message);
+                return self.fail(&message);
             }
         }
-        match self.call_model(F, |m| m.do_step(time_s, step_s)) {
+        match self.call_model(|m| m.do_step(time_s, step_s)) {
             Ok(Ok(())) => {
                 // Adopt the master's clock so rounding differences cannot accumulate.
                 self.clock.time_s = time_s + step_s;
@@ -358,21 +320,20 @@ impl Instance {
                 Status::Ok
             }
             Ok(Err(StepError::Discard(message))) => {
-                self.log(Level::Discard, &format!("{F} at t = {time_s}: {message}"));
-                self.clock.last_successful_time_s = self.clock.time_s;
+                self.report(Level::Discard, &format!("at t = {time_s}: {message}"));
+                // A model that integrates internally may have committed part of the step.
+                let committed = self.model.committed_time_s().unwrap_or(time_s);
+                self.clock.last_successful_time_s = committed.clamp(time_s, time_s + step_s);
                 self.phase = StepFailed;
                 Status::Discard
             }
-            Ok(Err(StepError::Error(message))) => {
-                self.fail(F, &format!("at t = {time_s}: {message}"))
-            }
+            Ok(Err(StepError::Error(message))) => self.fail(&format!("at t = {time_s}: {message}")),
             Err(status) => status,
         }
     }
 
-    pub fn last_successful_time(&mut self, func: &str) -> Result<f64, Status> {
-        self.require(func, STATUS_READABLE)?;
-        Ok(self.clock.last_successful_time_s)
+    pub fn last_successful_time(&self) -> f64 {
+        self.clock.last_successful_time_s
     }
 }
 

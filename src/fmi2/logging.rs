@@ -1,4 +1,5 @@
 //! Logging through the importer's fmi2CallbackLogger, filtered per category.
+#![forbid(unsafe_code)]
 
 use fmi_sys::fmi2::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
@@ -155,25 +156,18 @@ impl Logger {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else {
+        if self.callback.is_none() {
             return;
-        };
+        }
         // Interior NULs would truncate the message; replace them rather than drop it.
         let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-        // SAFETY: the callback was supplied by the importer at fmi2Instantiate with its
-        // environment pointer, which the standard requires to stay valid for the instance's
-        // lifetime. The logger is printf-style variadic: the message goes in as the argument of
-        // a constant "%s" format, so a '%' in it is never interpreted. All strings are
-        // NUL-terminated and outlive the call.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                level.status(),
-                category.c_name().as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            );
-        }
+        super::abi::logger::call_logger(
+            self.callback,
+            self.environment,
+            &self.instance_name,
+            level.status(),
+            category.c_name(),
+            &message,
+        );
     }
 }

@@ -6,14 +6,16 @@
 //! * `abi`: the `#[no_mangle] extern "C"` fmi2 functions; all raw-pointer handling is there.
 //! * [`xml`]: generates modelDescription.xml and documentation/index.html from the table.
 //!
-//! One cdylib serves every FMU of [`crate::fmus::REGISTRY`]: fmi2Instantiate picks the model
-//! by GUID. There is no global mutable state; every instance owns its model, clock, logger
+//! One cdylib serves every FMU of a registry handed to [`export_fmi2!`](crate::export_fmi2)
+//! (the layer never names a concrete FMU): fmi2Instantiate picks the model by GUID. There is no global mutable state; every instance owns its model, clock, logger
 //! and FMU states, so instances may be used from different threads (one thread at a time per
 //! instance, as FMI requires).
 
-mod abi;
+#[doc(hidden)] // public only for the export_fmi2! macro
+pub mod abi;
 mod access;
 mod instance;
+mod machine;
 pub mod logging;
 pub mod model;
 mod resource;
@@ -24,7 +26,7 @@ pub mod xml;
 #[cfg(test)]
 mod tests;
 
-pub use instance::Phase;
-pub use model::{CoSimModel, ModelEntry, ModelObject, StepError};
+pub use machine::{Function, Phase};
+pub use model::{CoSimModel, Experiment, ModelEntry, ModelObject, StepError};
 pub use resource::parse_resource_location;
 pub use variables::*;

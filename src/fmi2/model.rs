@@ -4,6 +4,7 @@
 //! the value reference exists with the right type and that the access is allowed in the current
 //! state (causality, variability, FMI state machine), so a model only maps value references to
 //! its fields and computes.
+#![forbid(unsafe_code)]
 
 use super::variables::{Access, ModelInfo, ValueRef};
 use serde::{de::DeserializeOwned, Serialize};
@@ -16,6 +17,16 @@ pub enum StepError {
     Discard(String),
     /// The instance cannot continue: fmi2Error.
     Error(String),
+}
+
+/// What fmi2SetupExperiment set, handed to the model when initialization ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Experiment {
+    /// Where the first step starts (startTime; 0 when fmi2SetupExperiment was not called).
+    pub start_time_s: f64,
+    pub stop_time_s: Option<f64>,
+    /// The master's relative tolerance when toleranceDefined, else None.
+    pub tolerance: Option<f64>,
 }
 
 /// A co-simulation model as the export layer sees it.
@@ -63,8 +74,8 @@ pub trait CoSimModel: Default + Clone + Send + Serialize + DeserializeOwned + 's
     }
 
     /// Called by fmi2ExitInitializationMode: validate the parameters (the message names the bad
-    /// one) and build whatever depends on them.
-    fn exit_initialization(&mut self) -> Result<(), String>;
+    /// one) and build whatever depends on them, starting at the experiment's start time.
+    fn exit_initialization(&mut self, experiment: &Experiment) -> Result<(), String>;
 
     /// Checks a model decoded by fmi2DeSerializeFMUstate, whose bytes may be corrupted: a
     /// decodable but inconsistent model must be refused here, not fail (or loop) later.
@@ -74,6 +85,13 @@ pub trait CoSimModel: Default + Clone + Send + Serialize + DeserializeOwned + 's
 
     /// Advance from `time_s` by `step_s` (> 0, checked by the layer).
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError>;
+
+    /// After a discarded step: the time up to which the model has committed the step (its
+    /// outputs describe that time), for fmi2LastSuccessfulTime. None: nothing of the step was
+    /// committed (the outputs are those at the step's start).
+    fn committed_time_s(&self) -> Option<f64> {
+        None
+    }
 
     /// `out = J · seed` with `J[i][j] = ∂unknowns[i]/∂knowns[j]` at the current point.
     /// The layer has checked the unknowns are outputs and the knowns inputs, and the lengths.
@@ -102,8 +120,9 @@ pub trait ModelObject: Send {
     fn get_string(&mut self, vr: ValueRef) -> Result<String, String>;
     fn set_string(&mut self, vr: ValueRef, value: &str) -> Result<(), String>;
     fn enter_initialization(&mut self) -> Result<(), String>;
-    fn exit_initialization(&mut self) -> Result<(), String>;
+    fn exit_initialization(&mut self, experiment: &Experiment) -> Result<(), String>;
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError>;
+    fn committed_time_s(&self) -> Option<f64>;
     fn directional_derivative(
         &mut self,
         unknowns: &[ValueRef],
@@ -163,11 +182,14 @@ impl<M: CoSimModel> ModelObject for M {
     fn enter_initialization(&mut self) -> Result<(), String> {
         CoSimModel::enter_initialization(self)
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
-        CoSimModel::exit_initialization(self)
+    fn exit_initialization(&mut self, experiment: &Experiment) -> Result<(), String> {
+        CoSimModel::exit_initialization(self, experiment)
     }
     fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError> {
         CoSimModel::do_step(self, time_s, step_s)
+    }
+    fn committed_time_s(&self) -> Option<f64> {
+        CoSimModel::committed_time_s(self)
     }
     fn directional_derivative(
         &mut self,

@@ -1,4 +1,5 @@
 //! The `fmuResourceLocation` argument of fmi2Instantiate.
+#![forbid(unsafe_code)]
 
 use std::path::PathBuf;
 

@@ -2,10 +2,12 @@
 //!
 //! A state is a deep copy of the model (so a Finite model's warm start travels with it) plus
 //! the instance's clock and state-machine phase, so restoring a state taken before an error is
-//! the recovery the standard describes. States are owned by the instance that made them; the
-//! instance remembers their addresses and rejects any other pointer.
+//! the recovery the standard describes. States are owned by the instance that made them, kept
+//! by handle; any other pointer is rejected, and none is ever dereferenced (no unsafe here).
+#![forbid(unsafe_code)]
 
-use super::instance::{Clock, Instance, Phase, Status, NOT_FATAL};
+use super::instance::{Clock, Instance, Status};
+use super::machine::Phase;
 use super::model::ModelObject;
 use serde::{Deserialize, Serialize};
 
@@ -39,44 +41,40 @@ impl Instance {
         }
     }
 
-    /// Registers a new state and returns its address (handed to the master as fmi2FMUstate).
+    /// Registers a new state and returns its handle, which the ABI hands to the master as the
+    /// opaque fmi2FMUstate. The handle is the address of the boxed state: unique in the process
+    /// while the state lives (so another instance's state is recognised as foreign), never
+    /// dereferenced (a handle is only a key of `states`).
     fn adopt(&mut self, state: SavedState) -> usize {
-        let address = Box::into_raw(Box::new(state)) as usize;
-        self.states.insert(address);
-        address
+        let state = Box::new(state);
+        let handle = &*state as *const SavedState as usize;
+        self.states.insert(handle, state);
+        handle
     }
 
-    /// The state at `address`, if this instance created it and has not freed it.
-    fn state_mut(&mut self, func: &str, address: usize) -> Result<&mut SavedState, Status> {
-        if !self.states.contains(&address) {
+    /// The state with `handle`, if this instance created it and has not freed it.
+    fn state_mut(&mut self, handle: usize) -> Result<&mut SavedState, Status> {
+        if !self.states.contains_key(&handle) {
             let message = format!(
-                "FMU state {address:#x} was not created by this instance (or was already freed)"
+                "FMU state {handle:#x} was not created by this instance (or was already freed)"
             );
-            return Err(self.fail(func, &message));
+            return Err(self.fail(&message));
         }
-        // SAFETY: `address` came from Box::into_raw in `adopt` and is removed from `states`
-        // before it is freed, so it points to a live SavedState owned by this instance.
-        Ok(unsafe { &mut *(address as *mut SavedState) })
+        Ok(self.states.get_mut(&handle).expect("checked above"))
     }
 
     /// fmi2GetFMUstate: `existing` = 0 asks for a new state, else the state to overwrite.
     pub fn get_state(&mut self, existing: usize) -> Result<usize, Status> {
-        const F: &str = "fmi2GetFMUstate";
-        self.require(F, NOT_FATAL)?;
         let snapshot = self.snapshot();
         if existing == 0 {
             return Ok(self.adopt(snapshot));
         }
-        *self.state_mut(F, existing)? = snapshot;
+        *self.state_mut(existing)? = snapshot;
         Ok(existing)
     }
 
-    pub fn set_state(&mut self, address: usize) -> Status {
-        const F: &str = "fmi2SetFMUstate";
-        if let Err(status) = self.require(F, NOT_FATAL) {
-            return status;
-        }
-        let (model, phase, clock) = match self.state_mut(F, address) {
+    pub fn set_state(&mut self, handle: usize) -> Status {
+        let (model, phase, clock) = match self.state_mut(handle) {
             Ok(state) => (state.model.clone_box(), state.phase, state.clock),
             Err(status) => return status,
         };
@@ -87,32 +85,19 @@ impl Instance {
         Status::Ok
     }
 
-    pub fn free_state(&mut self, address: usize) -> Status {
-        const F: &str = "fmi2FreeFMUstate";
-        if address == 0 {
+    pub fn free_state(&mut self, handle: usize) -> Status {
+        if handle == 0 {
             return Status::Ok; // freeing NULL is a no-op, as with free()
         }
-        if let Err(status) = self.state_mut(F, address) {
-            return status;
-        }
-        self.states.remove(&address);
-        // SAFETY: see `state_mut`; the address is no longer registered, so this is the only free.
-        drop(unsafe { Box::from_raw(address as *mut SavedState) });
-        Status::Ok
-    }
-
-    /// Frees every state still alive (fmi2FreeInstance: the master can no longer use them).
-    pub fn free_all_states(&mut self) {
-        for address in std::mem::take(&mut self.states) {
-            // SAFETY: see `state_mut`.
-            drop(unsafe { Box::from_raw(address as *mut SavedState) });
+        match self.states.remove(&handle) {
+            Some(_) => Status::Ok,
+            None => self.state_mut(handle).err().unwrap_or(Status::Error),
         }
     }
 
-    pub fn serialize_state(&mut self, func: &str, address: usize) -> Result<Vec<u8>, Status> {
-        self.require(func, NOT_FATAL)?;
+    pub fn serialize_state(&mut self, handle: usize) -> Result<Vec<u8>, Status> {
         let guid = self.info().guid.to_owned();
-        let state = self.state_mut(func, address)?;
+        let state = self.state_mut(handle)?;
         let wire = state.model.to_bytes().map(|model| Wire {
             magic: WIRE_MAGIC,
             format: WIRE_FORMAT,
@@ -123,22 +108,20 @@ impl Instance {
         });
         match wire.and_then(|w| postcard::to_stdvec(&w).map_err(|e| e.to_string())) {
             Ok(bytes) => Ok(bytes),
-            Err(message) => Err(self.fail(func, &message)),
+            Err(message) => Err(self.fail(&message)),
         }
     }
 
     /// fmi2DeSerializeFMUstate: `existing` as in [`Instance::get_state`].
     pub fn deserialize_state(&mut self, bytes: &[u8], existing: usize) -> Result<usize, Status> {
-        const F: &str = "fmi2DeSerializeFMUstate";
-        self.require(F, NOT_FATAL)?;
         let state = match self.decode(bytes) {
             Ok(state) => state,
-            Err(message) => return Err(self.fail(F, &message)),
+            Err(message) => return Err(self.fail(&message)),
         };
         if existing == 0 {
             return Ok(self.adopt(state));
         }
-        *self.state_mut(F, existing)? = state;
+        *self.state_mut(existing)? = state;
         Ok(existing)
     }
 

@@ -1,9 +1,10 @@
 //! The safe layer with a model that misbehaves: a panic inside the model must come back as
 //! fmi2Error (instance in Error, recoverable by fmi2Reset), never unwind further.
 
-use super::instance::{Instance, Phase, Status};
+use super::instance::{Instance, Status};
 use super::logging::Logger;
-use super::model::{CoSimModel, StepError};
+use super::machine::{Function, Phase};
+use super::model::{CoSimModel, Experiment, StepError};
 use super::variables::*;
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
@@ -57,7 +58,7 @@ impl CoSimModel for Panicky {
         self.x = value;
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self, _: &Experiment) -> Result<(), String> {
         Ok(())
     }
     fn do_step(&mut self, _: f64, _: f64) -> Result<(), StepError> {
@@ -79,15 +80,15 @@ fn initialized() -> Instance {
 fn a_model_panic_becomes_an_error_and_reset_recovers() {
     let mut instance = initialized();
     let set = |i: &mut Instance, v: f64| {
-        i.set_values("fmi2SetReal", Access::Real, &[0], &[v], |m, vr, v| {
-            m.set_real(vr, v)
+        i.call(Function::SetReal, |i| {
+            i.set_values(Access::Real, &[0], &[v], |m, vr, v| m.set_real(vr, v))
         })
     };
     assert_eq!(set(&mut instance, -1.0), Status::Ok);
-    assert_eq!(instance.do_step(0.0, 0.1), Status::Error);
+    assert_eq!(instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)), Status::Error);
     assert_eq!(instance.phase, Phase::Error);
     assert_eq!(
-        instance.do_step(0.0, 0.1),
+        instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)),
         Status::Error,
         "Error state refuses steps"
     );
@@ -96,8 +97,8 @@ fn a_model_panic_becomes_an_error_and_reset_recovers() {
     let mut x = [0.0];
     assert_eq!(instance.setup_experiment(None, 0.0, None), Status::Ok);
     assert_eq!(instance.enter_initialization_mode(), Status::Ok);
-    let get = instance.get_values("fmi2GetReal", Access::Real, &[0], &mut x, |m, vr| {
-        m.get_real(vr)
+    let get = instance.call(Function::GetReal, |i| {
+        i.get_values(Access::Real, &[0], &mut x, |m, vr| m.get_real(vr))
     });
     assert_eq!((get, x[0]), (Status::Ok, 1.0), "start value restored");
 }
@@ -107,13 +108,13 @@ fn a_state_saved_before_the_panic_restores_step_complete() {
     let mut instance = initialized();
     let saved = instance.get_state(0).unwrap();
     let set = |i: &mut Instance, v: f64| {
-        i.set_values("fmi2SetReal", Access::Real, &[0], &[v], |m, vr, v| {
-            m.set_real(vr, v)
+        i.call(Function::SetReal, |i| {
+            i.set_values(Access::Real, &[0], &[v], |m, vr, v| m.set_real(vr, v))
         })
     };
     assert_eq!(set(&mut instance, -1.0), Status::Ok);
-    assert_eq!(instance.do_step(0.0, 0.1), Status::Error);
+    assert_eq!(instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)), Status::Error);
     assert_eq!(instance.set_state(saved), Status::Ok);
-    assert_eq!(instance.do_step(0.0, 0.1), Status::Ok);
+    assert_eq!(instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)), Status::Ok);
     assert_eq!(instance.free_state(saved), Status::Ok);
 }

@@ -3,6 +3,7 @@
 //! One [`ModelInfo`] per FMU is the single source of truth: the export layer checks every
 //! get/set against it, and `modelDescription.xml` and `documentation/index.html` are generated
 //! from it (see [`super::xml`]), so code and XML cannot disagree.
+#![forbid(unsafe_code)]
 
 /// FMI 2.0 value reference.
 pub type ValueRef = u32;

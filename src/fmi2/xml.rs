@@ -4,6 +4,7 @@
 //! enforces; the committed copy under `modelDescription/` is compared with this output by a
 //! test, and `cargo xtask xml` rewrites it. (fmi-schema's serializer is not used: its output
 //! fails fmpy's schema check.)
+#![forbid(unsafe_code)]
 
 use super::logging::Category;
 use super::variables::{Causality, ModelInfo, VarType, Variability, Variable};

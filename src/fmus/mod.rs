@@ -1,12 +1,15 @@
 //! The FMUs this crate exports, each a thin [`CoSimModel`](crate::fmi2::CoSimModel)
 //! declaration over the physics, and the registry fmi2Instantiate searches by GUID.
+#![forbid(unsafe_code)]
 
 mod declare;
+mod error;
 pub mod journal_bearing;
 pub mod slider_crank;
 
 use crate::fmi2::{ModelEntry, ModelInfo};
 
+pub use error::ParameterError;
 pub use journal_bearing::JournalBearing;
 pub use slider_crank::SliderCrank;
 

@@ -43,6 +43,19 @@ impl Default for Tolerances {
 }
 
 impl Tolerances {
+    /// Tolerances on the scale of a joint with radial clearance `clearance_m` in a mechanism
+    /// turning at about `speed_rad_s`: e to `rtol`·c and v to `rtol`·c·ω (at least 1 rad/s),
+    /// the scales on which the film force changes (h_min ≤ c), so the accuracy near contact
+    /// follows the clearance instead of a fixed number of metres.
+    pub fn for_joint(rtol: f64, clearance_m: f64, speed_rad_s: f64) -> Self {
+        Self {
+            rtol,
+            atol_e_m: rtol * clearance_m,
+            atol_v_m_s: rtol * clearance_m * speed_rad_s.abs().max(1.0),
+            ..Self::default()
+        }
+    }
+
     pub fn validate(&self) -> Result<(), SimulationError> {
         let checks = [
             ("rtol", self.rtol),
@@ -179,12 +192,29 @@ pub struct MechanismIntegrator {
 impl MechanismIntegrator {
     /// Starts at t = 0 from docs/theory.md's initial state (top dead centre, journal centred).
     pub fn new(params: Parameters, tolerances: Tolerances) -> Result<Self, SimulationError> {
+        Self::starting_at(params, tolerances, 0.0)
+    }
+
+    /// Like [`Self::new`], with the initial state at `start_s` (the equations are autonomous,
+    /// so only the clock differs).
+    pub fn starting_at(
+        params: Parameters,
+        tolerances: Tolerances,
+        start_s: f64,
+    ) -> Result<Self, SimulationError> {
         tolerances.validate()?;
+        if !start_s.is_finite() {
+            return Err(SimulationError::InvalidOption {
+                name: "start_s",
+                value: start_s,
+                reason: "must be finite",
+            });
+        }
         let model = SliderCrank::new(params)?;
         let y0 = model.initial_state();
         let control = tolerances.step_control(params.crank_length_m);
         Ok(Self {
-            solver: Rosenbrock::new(0.0, y0, Default::default(), control),
+            solver: Rosenbrock::new(start_s, y0, Default::default(), control),
             model,
         })
     }

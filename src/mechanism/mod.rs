@@ -7,6 +7,7 @@
 //!   ROS34PW2) that stops exactly at requested times — the SliderCrank FMU's back end.
 //! * [`simulate`]: the monolithic run (mechanism and film in one ODE), sampled by crank
 //!   angle or time.
+#![forbid(unsafe_code)]
 
 mod dense;
 mod error;

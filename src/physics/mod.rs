@@ -2,6 +2,7 @@
 //!
 //! Every model implements [`FilmModel`]; [`FilmSpec`] names one with its options and
 //! [`Film::new`] builds it. The core is plain Rust: no FFI, no global state.
+#![forbid(unsafe_code)]
 
 mod any;
 mod film;

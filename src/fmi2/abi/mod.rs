@@ -7,13 +7,18 @@
 //! stated number of elements. A NULL where a pointer is required gives fmi2Error.
 #![allow(non_snake_case)] // the exported names are fixed by the standard
 
+pub(crate) mod logger;
 mod state;
 mod values;
 
-use super::instance::{panic_message, Instance, Status, INSTANCE_MAGIC, STATUS_READABLE};
+use super::instance::{panic_message, Instance, Status, INSTANCE_MAGIC};
 use super::logging::{Level, Logger};
+use super::machine::Function;
+use super::model::ModelEntry;
 use super::resource::parse_resource_location;
-use crate::fmus::REGISTRY;
+pub use fmi_sys::fmi2::{
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2String, fmi2Type,
+};
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -28,12 +33,13 @@ fn to_c(status: Status) -> fmi2Status {
     }
 }
 
-/// Runs `f` on the instance behind `c`. NULL or a pointer without our magic (freed or foreign)
-/// is answered with fmi2Error and nothing logged, since there is no logger to log with. A panic
-/// escaping the safe layer means its bookkeeping may be broken: the instance becomes Fatal.
+/// Runs `f` on the instance behind `c` if the state table allows `function` now. NULL or a
+/// pointer without our magic (freed or foreign) is answered with fmi2Error and nothing logged,
+/// since there is no logger to log with. A panic escaping the safe layer means its bookkeeping
+/// may be broken: the instance becomes Fatal.
 fn with_instance(
     c: fmi2Component,
-    func: &str,
+    function: Function,
     f: impl FnOnce(&mut Instance) -> Status,
 ) -> fmi2Status {
     let instance = c as *mut Instance;
@@ -43,13 +49,13 @@ fn with_instance(
         return fmi2Status_fmi2Error;
     }
     // SAFETY: live instance, exclusively used by this thread for the duration of the call.
-    match catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *instance }))) {
+    match catch_unwind(AssertUnwindSafe(|| unsafe { &mut *instance }.call(function, f))) {
         Ok(status) => to_c(status),
         Err(payload) => {
             let message = format!("internal panic: {}", panic_message(payload.as_ref()));
             // SAFETY: as above; the closure that held the reference has ended.
             let instance = unsafe { &mut *instance };
-            let _ = catch_unwind(AssertUnwindSafe(|| instance.fatal(func, &message)));
+            let _ = catch_unwind(AssertUnwindSafe(|| instance.fatal(&message)));
             fmi2Status_fmi2Fatal
         }
     }
@@ -98,11 +104,10 @@ unsafe fn c_str<'a>(ptr: *const c_char) -> Option<&'a str> {
     unsafe { CStr::from_ptr(ptr) }.to_str().ok()
 }
 
-fn null_argument(instance: &mut Instance, func: &str, argument: &str) -> Status {
-    instance.fail(
-        func,
-        &format!("argument {argument} is NULL (or its length is invalid)"),
-    )
+fn null_argument(instance: &mut Instance, argument: &str) -> Status {
+    instance.fail(&format!(
+        "argument {argument} is NULL (or its length is invalid)"
+    ))
 }
 
 // -------------------------------------------------------------------- inquiry
@@ -119,11 +124,49 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 
 // -------------------------------------------------------------------- life cycle
 
+/// Defines the exported `fmi2Instantiate` for the FMUs of `$registry` (a `&[ModelEntry]`), so
+/// the generic layer never names a concrete FMU: the crate that declares the FMUs invokes it
+/// once (`lubejoint::fmus`).
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($registry:expr) => {
+        /// # Safety
+        /// String arguments are NULL or NUL-terminated; `functions` is NULL or points to a
+        /// valid callback struct (copied, so it need not outlive the call).
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Instantiate(
+            instance_name: $crate::fmi2::abi::fmi2String,
+            fmu_type: $crate::fmi2::abi::fmi2Type,
+            fmu_guid: $crate::fmi2::abi::fmi2String,
+            fmu_resource_location: $crate::fmi2::abi::fmi2String,
+            functions: *const $crate::fmi2::abi::fmi2CallbackFunctions,
+            visible: $crate::fmi2::abi::fmi2Boolean,
+            logging_on: $crate::fmi2::abi::fmi2Boolean,
+        ) -> $crate::fmi2::abi::fmi2Component {
+            // SAFETY: the caller's contract, passed on unchanged.
+            unsafe {
+                $crate::fmi2::abi::instantiate(
+                    $registry,
+                    instance_name,
+                    fmu_type,
+                    fmu_guid,
+                    fmu_resource_location,
+                    functions,
+                    visible,
+                    logging_on,
+                )
+            }
+        }
+    };
+}
+
+/// The body of fmi2Instantiate: picks the model of `registry` by GUID.
+///
 /// # Safety
-/// String arguments are NULL or NUL-terminated; `functions` is NULL or points to a valid
-/// callback struct (copied here, so it need not outlive the call).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+/// As for fmi2Instantiate (see [`export_fmi2`]).
+#[allow(clippy::too_many_arguments)] // the standard's signature
+pub unsafe fn instantiate(
+    registry: &[ModelEntry],
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -161,8 +204,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(guid) = (unsafe { c_str(fmuGUID) }) else {
             return fail("fmuGUID is NULL or not UTF-8");
         };
-        let Some(entry) = REGISTRY.iter().find(|entry| entry.info.guid == guid) else {
-            let known: Vec<_> = REGISTRY
+        let Some(entry) = registry.iter().find(|entry| entry.info.guid == guid) else {
+            let known: Vec<_> = registry
                 .iter()
                 .map(|e| format!("{} {}", e.info.model_identifier, e.info.guid))
                 .collect();
@@ -216,7 +259,6 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: created by Box::into_raw in fmi2Instantiate; the caller gives it up now.
         let mut instance = unsafe { Box::from_raw(instance) };
-        instance.free_all_states();
         instance.magic = 0;
     }));
 }
@@ -230,18 +272,17 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SetDebugLogging, |instance| {
         // SAFETY: contract above.
         let Some(pointers) = (unsafe { slice(categories, nCategories) }) else {
-            return null_argument(instance, F, "categories");
+            return null_argument(instance, "categories");
         };
         let mut names = Vec::with_capacity(pointers.len());
         for &pointer in pointers {
             // SAFETY: contract above.
             match unsafe { c_str(pointer) } {
                 Some(name) => names.push(name),
-                None => return instance.fail(F, "a category is NULL or not UTF-8"),
+                None => return instance.fail("a category is NULL or not UTF-8"),
             }
         }
         instance.set_debug_logging(loggingOn != 0, &names)
@@ -257,7 +298,7 @@ pub extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, "fmi2SetupExperiment", |instance| {
+    with_instance(c, Function::SetupExperiment, |instance| {
         instance.setup_experiment(
             (toleranceDefined != 0).then_some(tolerance),
             startTime,
@@ -270,7 +311,7 @@ pub extern "C" fn fmi2SetupExperiment(
 pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(
         c,
-        "fmi2EnterInitializationMode",
+        Function::EnterInitializationMode,
         Instance::enter_initialization_mode,
     )
 }
@@ -279,19 +320,19 @@ pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
 pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(
         c,
-        "fmi2ExitInitializationMode",
+        Function::ExitInitializationMode,
         Instance::exit_initialization_mode,
     )
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    with_instance(c, "fmi2Terminate", Instance::terminate)
+    with_instance(c, Function::Terminate, Instance::terminate)
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    with_instance(c, "fmi2Reset", Instance::reset)
+    with_instance(c, Function::Reset, Instance::reset)
 }
 
 // -------------------------------------------------------------------- stepping and status
@@ -303,31 +344,28 @@ pub extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    with_instance(c, "fmi2DoStep", |instance| {
+    with_instance(c, Function::DoStep, |instance| {
         instance.do_step(currentCommunicationPoint, communicationStepSize)
     })
 }
 
+/// The state table allows it in no state this FMU can be in, so the call is always refused
+/// (with the reason logged) before the body runs.
 #[no_mangle]
 pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    const F: &str = "fmi2CancelStep";
-    with_instance(c, F, |instance| {
-        instance.fail(
-            F,
-            "no asynchronous step in progress (this FMU never returns fmi2Pending)",
-        )
-    })
+    with_instance(c, Function::CancelStep, |_| Status::Ok)
 }
 
-/// Checks the state for a fmi2GetXXXStatus call and answers "unsupported kind".
-fn unsupported_status(instance: &mut Instance, func: &str, kind: fmi2StatusKind) -> Status {
-    if let Err(status) = instance.require(func, STATUS_READABLE) {
-        return status;
-    }
+/// A status this synchronous slave cannot give (fmi2DoStepStatus, fmi2PendingStatus, ...):
+/// fmi2Discard, which FMI 2.0 section 2.1.3 prescribes when "the slave is not able to return the
+/// required status information", so asking leaves the instance as it was.
+fn unavailable_status(instance: &mut Instance, kind: fmi2StatusKind) -> Status {
     let message = format!(
-        "status kind {kind} is not available (this FMU steps synchronously: no pending status)"
+        "status kind {kind} is not available (this FMU steps synchronously: no pending status, \
+         no asynchronous step)"
     );
-    instance.fail(func, &message)
+    instance.report(Level::Discard, &message);
+    Status::Discard
 }
 
 /// # Safety
@@ -338,8 +376,9 @@ pub unsafe extern "C" fn fmi2GetStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2Status,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStatus";
-    with_instance(c, F, |instance| unsupported_status(instance, F, s))
+    with_instance(c, Function::GetStatus, |instance| {
+        unavailable_status(instance, s)
+    })
 }
 
 /// # Safety
@@ -350,22 +389,16 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetRealStatus";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetRealStatus, |instance| {
         if s != fmi2StatusKind_fmi2LastSuccessfulTime {
-            return unsupported_status(instance, F, s);
+            return unavailable_status(instance, s);
         }
         if value.is_null() {
-            return null_argument(instance, F, "value");
+            return null_argument(instance, "value");
         }
-        match instance.last_successful_time(F) {
-            Ok(time) => {
-                // SAFETY: non-NULL, valid for writing by the contract above.
-                unsafe { *value = time };
-                Status::Ok
-            }
-            Err(status) => status,
-        }
+        // SAFETY: non-NULL, valid for writing by the contract above.
+        unsafe { *value = instance.last_successful_time() };
+        Status::Ok
     })
 }
 
@@ -377,8 +410,9 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetIntegerStatus";
-    with_instance(c, F, |instance| unsupported_status(instance, F, s))
+    with_instance(c, Function::GetIntegerStatus, |instance| {
+        unavailable_status(instance, s)
+    })
 }
 
 /// # Safety
@@ -389,16 +423,12 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBooleanStatus";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetBooleanStatus, |instance| {
         if s != fmi2StatusKind_fmi2Terminated {
-            return unsupported_status(instance, F, s);
-        }
-        if let Err(status) = instance.require(F, STATUS_READABLE) {
-            return status;
+            return unavailable_status(instance, s);
         }
         if value.is_null() {
-            return null_argument(instance, F, "value");
+            return null_argument(instance, "value");
         }
         // The slave never asks to end the simulation.
         // SAFETY: non-NULL, valid for writing by the contract above.
@@ -415,6 +445,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStringStatus";
-    with_instance(c, F, |instance| unsupported_status(instance, F, s))
+    with_instance(c, Function::GetStringStatus, |instance| {
+        unavailable_status(instance, s)
+    })
 }

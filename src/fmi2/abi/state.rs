@@ -2,6 +2,7 @@
 
 use super::{null_argument, slice, with_instance};
 use crate::fmi2::instance::Status;
+use crate::fmi2::machine::Function;
 use fmi_sys::fmi2::*;
 
 /// # Safety
@@ -11,10 +12,9 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetFMUstate, |instance| {
         if FMUstate.is_null() {
-            return null_argument(instance, F, "FMUstate");
+            return null_argument(instance, "FMUstate");
         }
         // SAFETY: non-NULL and valid by the contract above.
         let existing = unsafe { *FMUstate } as usize;
@@ -31,10 +31,9 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 
 #[no_mangle]
 pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2SetFMUstate";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SetFMUstate, |instance| {
         if FMUstate.is_null() {
-            return null_argument(instance, F, "FMUstate");
+            return null_argument(instance, "FMUstate");
         }
         instance.set_state(FMUstate as usize)
     })
@@ -47,10 +46,9 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::FreeFMUstate, |instance| {
         if FMUstate.is_null() {
-            return null_argument(instance, F, "FMUstate");
+            return null_argument(instance, "FMUstate");
         }
         // SAFETY: non-NULL and valid by the contract above.
         let status = instance.free_state(unsafe { *FMUstate } as usize);
@@ -70,12 +68,11 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SerializedFMUstateSize, |instance| {
         if size.is_null() {
-            return null_argument(instance, F, "size");
+            return null_argument(instance, "size");
         }
-        match instance.serialize_state(F, FMUstate as usize) {
+        match instance.serialize_state(FMUstate as usize) {
             Ok(bytes) => {
                 // SAFETY: non-NULL and valid by the contract above.
                 unsafe { *size = bytes.len() };
@@ -95,12 +92,11 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SerializeFMUstate, |instance| {
         if serializedState.is_null() {
-            return null_argument(instance, F, "serializedState");
+            return null_argument(instance, "serializedState");
         }
-        let bytes = match instance.serialize_state(F, FMUstate as usize) {
+        let bytes = match instance.serialize_state(FMUstate as usize) {
             Ok(bytes) => bytes,
             Err(status) => return status,
         };
@@ -109,7 +105,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 "buffer of {size} bytes is too small, {} needed (fmi2SerializedFMUstateSize)",
                 bytes.len()
             );
-            return instance.fail(F, &message);
+            return instance.fail(&message);
         }
         // SAFETY: non-NULL, `size` >= len writable bytes by the contract above; a fresh Vec
         // cannot overlap the master's buffer.
@@ -130,14 +126,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::DeSerializeFMUstate, |instance| {
         // SAFETY: contract above.
         let Some(bytes) = (unsafe { slice(serializedState as *const u8, size) }) else {
-            return null_argument(instance, F, "serializedState");
+            return null_argument(instance, "serializedState");
         };
         if FMUstate.is_null() {
-            return null_argument(instance, F, "FMUstate");
+            return null_argument(instance, "FMUstate");
         }
         // SAFETY: non-NULL and valid by the contract above.
         let existing = unsafe { *FMUstate } as usize;

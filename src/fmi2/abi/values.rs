@@ -1,8 +1,9 @@
 //! fmi2Get/SetReal/Integer/Boolean/String, directional and input/output derivatives.
 
 use super::{c_str, null_argument, slice, slice_mut, with_instance};
-use crate::fmi2::instance::{Instance, Status, READABLE, WRITABLE};
+use crate::fmi2::instance::{Instance, Status};
 use crate::fmi2::variables::Access;
+use crate::fmi2::machine::Function;
 use fmi_sys::fmi2::*;
 use std::ffi::CString;
 
@@ -15,14 +16,13 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetReal, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
-        instance.get_values(F, Access::Real, vrs, out, |m, vr| m.get_real(vr))
+        instance.get_values(Access::Real, vrs, out, |m, vr| m.get_real(vr))
     })
 }
 
@@ -35,14 +35,13 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetInteger, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
-        instance.get_values(F, Access::Integer, vrs, out, |m, vr| m.get_integer(vr))
+        instance.get_values(Access::Integer, vrs, out, |m, vr| m.get_integer(vr))
     })
 }
 
@@ -55,14 +54,13 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetBoolean, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
-        instance.get_values(F, Access::Boolean, vrs, out, |m, vr| {
+        instance.get_values(Access::Boolean, vrs, out, |m, vr| {
             m.get_boolean(vr).map(fmi2Boolean::from)
         })
     })
@@ -79,15 +77,14 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetString, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
         let mut strings = vec![String::new(); vrs.len()];
-        let status = instance.get_values(F, Access::String, vrs, &mut strings, |m, vr| {
+        let status = instance.get_values(Access::String, vrs, &mut strings, |m, vr| {
             m.get_string(vr)
         });
         if status != Status::Ok {
@@ -113,14 +110,13 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SetReal, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(values)) = (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
-        instance.set_values(F, Access::Real, vrs, values, |m, vr, v| m.set_real(vr, v))
+        instance.set_values(Access::Real, vrs, values, |m, vr, v| m.set_real(vr, v))
     })
 }
 
@@ -133,14 +129,13 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SetInteger, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(values)) = (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
-        instance.set_values(F, Access::Integer, vrs, values, |m, vr, v| {
+        instance.set_values(Access::Integer, vrs, values, |m, vr, v| {
             m.set_integer(vr, v)
         })
     })
@@ -155,14 +150,13 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SetBoolean, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(values)) = (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
-        instance.set_values(F, Access::Boolean, vrs, values, |m, vr, v| {
+        instance.set_values(Access::Boolean, vrs, values, |m, vr, v| {
             m.set_boolean(vr, v != 0)
         })
     })
@@ -177,22 +171,21 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::SetString, |instance| {
         // SAFETY: contract above.
         let (Some(vrs), Some(pointers)) = (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
         else {
-            return null_argument(instance, F, "vr or value");
+            return null_argument(instance, "vr or value");
         };
         let mut strings = Vec::with_capacity(pointers.len());
         for &pointer in pointers {
             // SAFETY: contract above.
             match unsafe { c_str(pointer) } {
                 Some(s) => strings.push(s),
-                None => return instance.fail(F, "a value is NULL or not UTF-8"),
+                None => return instance.fail("a value is NULL or not UTF-8"),
             }
         }
-        instance.set_values(F, Access::String, vrs, &strings, |m, vr, v| {
+        instance.set_values(Access::String, vrs, &strings, |m, vr, v| {
             m.set_string(vr, v)
         })
     })
@@ -210,8 +203,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvKnown: *const fmi2Real,
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetDirectionalDerivative";
-    with_instance(c, F, |instance| {
+    with_instance(c, Function::GetDirectionalDerivative, |instance| {
         // SAFETY: contract above.
         let arguments = unsafe {
             (
@@ -222,11 +214,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             )
         };
         let (Some(unknowns), Some(knowns), Some(seed), Some(out)) = arguments else {
-            return null_argument(
-                instance,
-                F,
-                "vUnknown_ref, vKnown_ref, dvKnown or dvUnknown",
-            );
+            return null_argument(instance, "vUnknown_ref, vKnown_ref, dvKnown or dvUnknown");
         };
         instance.directional_derivative(unknowns, knowns, seed, out)
     })
@@ -241,12 +229,8 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetRealInputDerivatives";
-    with_instance(c, F, |instance: &mut Instance| {
-        if let Err(status) = instance.require(F, WRITABLE) {
-            return status;
-        }
-        instance.fail(F, "not supported (canInterpolateInputs = false)")
+    with_instance(c, Function::SetRealInputDerivatives, |instance: &mut Instance| {
+        instance.fail("not supported (canInterpolateInputs = false)")
     })
 }
 
@@ -259,11 +243,7 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetRealOutputDerivatives";
-    with_instance(c, F, |instance: &mut Instance| {
-        if let Err(status) = instance.require(F, READABLE) {
-            return status;
-        }
-        instance.fail(F, "not supported (maxOutputDerivativeOrder = 0)")
+    with_instance(c, Function::GetRealOutputDerivatives, |instance: &mut Instance| {
+        instance.fail("not supported (maxOutputDerivativeOrder = 0)")
     })
 }

@@ -2,7 +2,7 @@
 
 use super::variables::*;
 use super::{Evaluation, Failure, JournalBearing};
-use crate::fmi2::{Access, CoSimModel, ModelInfo, StepError, ValueRef};
+use crate::fmi2::{Access, CoSimModel, Experiment, ModelInfo, StepError, ValueRef};
 use crate::physics::Film;
 
 impl CoSimModel for JournalBearing {
@@ -116,7 +116,7 @@ impl CoSimModel for JournalBearing {
     }
 
     /// Builds the film model, which validates every parameter.
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self, _: &Experiment) -> Result<(), String> {
         self.film().map(|_| ()).map_err(Failure::message)
     }
 

@@ -2,6 +2,7 @@
 //! integrator ([`MechanismIntegrator`]). Over each communication step the joint force is the
 //! linearisation the master handed in (or the held force when K = C = 0).
 
+mod access;
 pub mod variables;
 
 use std::borrow::Cow;
@@ -9,7 +10,8 @@ use std::borrow::Cow;
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::fmi2::{CoSimModel, ModelInfo, StepError, ValueRef, VarType};
+use super::ParameterError;
+use crate::fmi2::{CoSimModel, ValueRef, VarType};
 use crate::mechanism::{
     CrankDrive, GravityDirection, LinearizedForce, MechanismIntegrator, Parameters, Tolerances,
 };
@@ -18,7 +20,7 @@ use variables::*;
 /// Parameter values as set through the FMI (validated at exit of initialization).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct RawParameters {
-    reals: [f64; 11],
+    reals: [f64; REAL_PARAMETERS.len()],
     gravity_direction: i32,
     drive: i32,
 }
@@ -29,11 +31,13 @@ pub struct SliderCrank {
     inputs: [f64; INPUT_COUNT],
     /// Built at exit of initialization; holds the whole mechanical state.
     integrator: Option<MechanismIntegrator>,
+    /// fmi2SetupExperiment's tolerance, if defined: it replaces the `tolerance` parameter.
+    experiment_tolerance: Option<f64>,
     crank_torque_n_m: f64,
 }
 
 /// Real parameter value references in the order of `RawParameters::reals`.
-const REAL_PARAMETERS: [ValueRef; 11] = [
+const REAL_PARAMETERS: [ValueRef; 12] = [
     CRANK_LENGTH,
     ROD_LENGTH,
     ROD_COM,
@@ -45,6 +49,7 @@ const REAL_PARAMETERS: [ValueRef; 11] = [
     G,
     CRANK_SPEED_0,
     TOLERANCE,
+    CLEARANCE,
 ];
 
 /// Most internal steps in one fmi2DoStep. A communication step of the paper's runs needs a few
@@ -61,12 +66,13 @@ impl Default for SliderCrank {
     fn default() -> Self {
         let mut model = Self {
             parameters: RawParameters {
-                reals: [0.0; 11],
+                reals: [0.0; REAL_PARAMETERS.len()],
                 gravity_direction: 0,
                 drive: 0,
             },
             inputs: [0.0; INPUT_COUNT],
             integrator: None,
+            experiment_tolerance: None,
             crank_torque_n_m: 0.0,
         };
         for variable in VARIABLES {
@@ -87,15 +93,16 @@ impl RawParameters {
     }
 
     /// The mechanism these values describe; `Parameters::validate` names any bad value.
-    fn mechanism(&self) -> Result<Parameters, String> {
+    fn mechanism(&self) -> Result<Parameters, ParameterError> {
         let gravity_direction = match self.gravity_direction {
             GRAVITY_ALONG_X => GravityDirection::AlongX,
             GRAVITY_MINUS_Y => GravityDirection::MinusY,
             GRAVITY_OFF => GravityDirection::Off,
             other => {
-                return Err(format!(
-                    "parameter gravity_direction = {other} is invalid: must be 1 = along_x, \
-                     2 = minus_y or 3 = off"
+                return Err(ParameterError::new(
+                    "gravity_direction",
+                    other,
+                    "must be 1 = along_x, 2 = minus_y or 3 = off",
                 ))
             }
         };
@@ -106,8 +113,10 @@ impl RawParameters {
             },
             DRIVE_CONSTANT_SPEED => CrankDrive::ConstantSpeed { speed_rad_s: speed },
             other => {
-                return Err(format!(
-                    "parameter drive = {other} is invalid: must be 1 = free or 2 = constant_speed"
+                return Err(ParameterError::new(
+                    "drive",
+                    other,
+                    "must be 1 = free or 2 = constant_speed",
                 ))
             }
         };
@@ -126,7 +135,7 @@ impl RawParameters {
         };
         parameters.validate().map_err(|e| {
             // Name the FMU variable, not the symbol the mechanism's equations use.
-            let name = match e.name {
+            let variable = match e.name {
                 "r" => "crank_length",
                 "l" => "rod_length",
                 "a" => "rod_com",
@@ -138,30 +147,46 @@ impl RawParameters {
                 "crank speed" => "crank_speed_0",
                 other => other,
             };
-            format!(
-                "parameter {name} = {} is invalid: {} (symbol {} of the slider-crank equations)",
-                e.value, e.reason, e.name
-            )
+            let reason = format!(
+                "{} (symbol {} of the slider-crank equations)",
+                e.reason, e.name
+            );
+            ParameterError::new(variable, e.value, reason)
         })?;
         Ok(parameters)
     }
 
-    /// The mechanism at its initial state (top dead centre, journal centred).
-    fn integrator(&self) -> Result<MechanismIntegrator, String> {
-        MechanismIntegrator::new(self.mechanism()?, self.tolerances()?).map_err(|e| e.to_string())
+    /// The mechanism at its initial state (top dead centre, journal centred) at `start_s`,
+    /// integrated to `tolerance` (the `tolerance` parameter when None).
+    fn integrator(
+        &self,
+        start_s: f64,
+        tolerance: Option<f64>,
+    ) -> Result<MechanismIntegrator, String> {
+        let text = |e: ParameterError| e.to_string();
+        let tolerances = self.tolerances(tolerance).map_err(text)?;
+        MechanismIntegrator::starting_at(self.mechanism().map_err(text)?, tolerances, start_s)
+            .map_err(|e| e.to_string())
     }
 
-    fn tolerances(&self) -> Result<Tolerances, String> {
+    fn tolerances(&self, tolerance: Option<f64>) -> Result<Tolerances, ParameterError> {
         let rtol = self.real(TOLERANCE);
         if !(rtol.is_finite() && rtol > 0.0 && rtol < 1.0) {
-            return Err(format!(
-                "parameter tolerance = {rtol} is invalid: must be in (0, 1)"
+            return Err(ParameterError::new("tolerance", rtol, "must be in (0, 1)"));
+        }
+        let clearance_m = self.real(CLEARANCE);
+        if !(clearance_m.is_finite() && clearance_m > 0.0) {
+            return Err(ParameterError::new(
+                "clearance",
+                clearance_m,
+                "must be finite and > 0",
             ));
         }
+        // The layer has checked a master's tolerance is in (0, 1).
+        let rtol = tolerance.unwrap_or(rtol);
         Ok(Tolerances {
-            rtol,
             max_steps: MAX_INTERNAL_STEPS,
-            ..Tolerances::default()
+            ..Tolerances::for_joint(rtol, clearance_m, self.real(CRANK_SPEED_0))
         })
     }
 }
@@ -199,7 +224,7 @@ impl SliderCrank {
     fn integrator(&self) -> Result<Cow<'_, MechanismIntegrator>, String> {
         match &self.integrator {
             Some(integrator) => Ok(Cow::Borrowed(integrator)),
-            None => self.parameters.integrator().map(Cow::Owned),
+            None => self.parameters.integrator(0.0, None).map(Cow::Owned),
         }
     }
 
@@ -227,104 +252,3 @@ impl SliderCrank {
     }
 }
 
-impl CoSimModel for SliderCrank {
-    const INFO: &'static ModelInfo = &INFO;
-
-    fn get_real(&mut self, vr: ValueRef) -> Result<f64, String> {
-        if let Some(slot) = real_slot(vr) {
-            return Ok(self.parameters.reals[slot]);
-        }
-        if (FIRST_INPUT..E_X).contains(&vr) {
-            return Ok(self.input(vr));
-        }
-        let value = self.state_output(vr)?;
-        if !value.is_finite() {
-            // e.g. the energy of a mechanism with a rod of 1e308 m: never hand out Inf or NaN.
-            let name = VARIABLES
-                .iter()
-                .find(|v| v.vr == vr)
-                .map_or("?", |v| v.name);
-            return Err(format!(
-                "output {name} = {value} is not finite (parameters or state out of range)"
-            ));
-        }
-        Ok(value)
-    }
-
-    fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String> {
-        if let Some(slot) = real_slot(vr) {
-            self.parameters.reals[slot] = value;
-            return Ok(());
-        }
-        if (FIRST_INPUT..E_X).contains(&vr) {
-            self.inputs[(vr - FIRST_INPUT) as usize] = value;
-            return Ok(());
-        }
-        Err(format!("real value reference {vr} cannot be set"))
-    }
-
-    fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String> {
-        match vr {
-            GRAVITY_DIRECTION => Ok(self.parameters.gravity_direction),
-            DRIVE => Ok(self.parameters.drive),
-            _ => Err(format!("no integer variable has value reference {vr}")),
-        }
-    }
-
-    fn set_integer(&mut self, vr: ValueRef, value: i32) -> Result<(), String> {
-        match vr {
-            GRAVITY_DIRECTION => self.parameters.gravity_direction = value,
-            DRIVE => self.parameters.drive = value,
-            _ => return Err(format!("integer value reference {vr} cannot be set")),
-        }
-        Ok(())
-    }
-
-    /// Validates every parameter and puts the mechanism at its initial state (top dead
-    /// centre, journal centred).
-    fn exit_initialization(&mut self) -> Result<(), String> {
-        self.integrator = Some(self.parameters.integrator()?);
-        Ok(())
-    }
-
-    /// A deserialized mechanism must be the one its parameters give, in a finite state.
-    fn validate_state(&self) -> Result<(), String> {
-        let Some(integrator) = &self.integrator else {
-            return Ok(());
-        };
-        if integrator.same_setup(&self.parameters.integrator()?) {
-            Ok(())
-        } else {
-            Err(
-                "the mechanism or its step control differs from the one its parameters \
-                 give, or its state is not finite"
-                    .into(),
-            )
-        }
-    }
-
-    fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), StepError> {
-        let longest_s = MAX_INTERNAL_STEPS as f64 * Tolerances::default().h_max_s;
-        if step_s > longest_s {
-            return Err(StepError::Discard(format!(
-                "communication step {step_s} s is longer than this FMU takes in one \
-                 fmi2DoStep ({longest_s} s: {MAX_INTERNAL_STEPS} internal steps of at most \
-                 {} s); use smaller steps",
-                Tolerances::default().h_max_s
-            )));
-        }
-        let mut force = self.force_law().map_err(StepError::Discard)?;
-        let integrator = self
-            .integrator
-            .as_mut()
-            .ok_or_else(|| StepError::Error("the mechanism is not initialised".into()))?;
-        // On failure the integrator may be part-way; the master restores a saved FMU state.
-        integrator
-            .advance_to(&mut force, time_s + step_s)
-            .map_err(|e| StepError::Discard(format!("step from t = {time_s} s failed: {e}")))?;
-        self.crank_torque_n_m = integrator
-            .crank_torque_n_m(&mut force)
-            .map_err(|e| StepError::Discard(e.to_string()))?;
-        Ok(())
-    }
-}

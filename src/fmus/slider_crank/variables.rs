@@ -18,6 +18,7 @@ pub const GRAVITY_DIRECTION: ValueRef = 10;
 pub const DRIVE: ValueRef = 11;
 pub const CRANK_SPEED_0: ValueRef = 12;
 pub const TOLERANCE: ValueRef = 13;
+pub const CLEARANCE: ValueRef = 14;
 // Inputs: the film force and, for linearised coupling, its linearisation.
 pub const F_X: ValueRef = 20;
 pub const F_Y: ValueRef = 21;
@@ -169,7 +170,17 @@ pub const VARIABLES: &[Variable] = &[
         TOLERANCE,
         None,
         1e-8,
-        "Relative tolerance of the internal stiff integrator",
+        "Relative tolerance of the internal stiff integrator (a tolerance given to \
+         fmi2SetupExperiment with toleranceDefined replaces it)",
+    ),
+    real_parameter(
+        "clearance",
+        CLEARANCE,
+        Some(&M),
+        20e-6,
+        "Radial clearance of the pin joint (set it to the bearing's c): the scale of the \
+         integrator's absolute tolerances, tolerance*clearance on e and \
+         tolerance*clearance*max(|crank_speed_0|, 1 rad/s) on v",
     ),
     input(
         "F_x",
@@ -316,7 +327,7 @@ pub const VARIABLES: &[Variable] = &[
         FILM_WORK,
         Some(&J),
         STATE_ONLY,
-        "Work of the film force on the mechanism since t = 0",
+        "Work of the film force on the mechanism since the start time",
     ),
 ];
 
