@@ -117,137 +117,140 @@
       <Real unit="rad/s" start="250.0"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="tolerance" valueReference="13" description="Relative tolerance of the internal stiff integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="13" description="Relative tolerance of the internal stiff integrator (a tolerance given to fmi2SetupExperiment with toleranceDefined replaces it)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-8"/>
     </ScalarVariable>
     <!-- index 14 -->
+    <ScalarVariable name="clearance" valueReference="14" description="Radial clearance of the pin joint (set it to the bearing&apos;s c): the scale of the integrator&apos;s absolute tolerances, tolerance*clearance on e and tolerance*clearance*max(|crank_speed_0|, 1 rad/s) on v" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="2e-5"/>
+    </ScalarVariable>
+    <!-- index 15 -->
     <ScalarVariable name="F_x" valueReference="20" description="Force of the film on the journal (rod), X, at the step&apos;s start" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 16 -->
     <ScalarVariable name="F_y" valueReference="21" description="Force of the film on the journal (rod), Y, at the step&apos;s start" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 17 -->
     <ScalarVariable name="K_xx" valueReference="22" description="Linearised coupling: -dF_x/de_x (0 = force held)" causality="input" variability="continuous">
       <Real unit="N/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 18 -->
     <ScalarVariable name="K_xy" valueReference="23" description="Linearised coupling: -dF_x/de_y" causality="input" variability="continuous">
       <Real unit="N/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 19 -->
     <ScalarVariable name="K_yx" valueReference="24" description="Linearised coupling: -dF_y/de_x" causality="input" variability="continuous">
       <Real unit="N/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 20 -->
     <ScalarVariable name="K_yy" valueReference="25" description="Linearised coupling: -dF_y/de_y" causality="input" variability="continuous">
       <Real unit="N/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 21 -->
     <ScalarVariable name="C_xx" valueReference="26" description="Linearised coupling: -dF_x/dv_x" causality="input" variability="continuous">
       <Real unit="N.s/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 22 -->
     <ScalarVariable name="C_xy" valueReference="27" description="Linearised coupling: -dF_x/dv_y" causality="input" variability="continuous">
       <Real unit="N.s/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 23 -->
     <ScalarVariable name="C_yx" valueReference="28" description="Linearised coupling: -dF_y/dv_x" causality="input" variability="continuous">
       <Real unit="N.s/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 24 -->
     <ScalarVariable name="C_yy" valueReference="29" description="Linearised coupling: -dF_y/dv_y" causality="input" variability="continuous">
       <Real unit="N.s/m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 25 -->
     <ScalarVariable name="e_x_ref" valueReference="30" description="Linearised coupling: e_x where F, K, C were evaluated" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 26 -->
     <ScalarVariable name="e_y_ref" valueReference="31" description="Linearised coupling: e_y where F, K, C were evaluated" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 27 -->
     <ScalarVariable name="v_x_ref" valueReference="32" description="Linearised coupling: v_x where F, K, C were evaluated" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 28 -->
     <ScalarVariable name="v_y_ref" valueReference="33" description="Linearised coupling: v_y where F, K, C were evaluated" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 29 -->
     <ScalarVariable name="dF_x_domega" valueReference="34" description="Linearised coupling: dF_x/domega" causality="input" variability="continuous">
       <Real unit="N.s/rad" start="0.0"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 30 -->
     <ScalarVariable name="dF_y_domega" valueReference="35" description="Linearised coupling: dF_y/domega" causality="input" variability="continuous">
       <Real unit="N.s/rad" start="0.0"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 31 -->
     <ScalarVariable name="omega_ref" valueReference="36" description="Linearised coupling: omega where F was evaluated" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 32 -->
     <ScalarVariable name="e_x" valueReference="40" description="Journal (pin) centre minus slider bearing centre, X" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 33 -->
     <ScalarVariable name="e_y" valueReference="41" description="Journal (pin) centre minus slider bearing centre, Y" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 34 -->
     <ScalarVariable name="v_x" valueReference="42" description="de_x/dt" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 35 -->
     <ScalarVariable name="v_y" valueReference="43" description="de_y/dt" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 36 -->
     <ScalarVariable name="omega" valueReference="44" description="Rod angular velocity relative to the slider (= A_dot)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 37 -->
     <ScalarVariable name="q" valueReference="45" description="Crank angle, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 38 -->
     <ScalarVariable name="q_dot" valueReference="46" description="Crank speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 39 -->
     <ScalarVariable name="A" valueReference="47" description="Rod angle, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 40 -->
     <ScalarVariable name="A_dot" valueReference="48" description="Rod angular velocity" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 41 -->
     <ScalarVariable name="X" valueReference="49" description="Slider bearing centre position along X" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 42 -->
     <ScalarVariable name="X_dot" valueReference="50" description="Slider velocity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 42 -->
+    <!-- index 43 -->
     <ScalarVariable name="crank_torque" valueReference="51" description="Drive torque on the crank (0 for a free crank), with the last step&apos;s force" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 44 -->
     <ScalarVariable name="mechanical_energy" valueReference="52" description="Kinetic plus gravitational potential energy" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 44 -->
-    <ScalarVariable name="film_work" valueReference="53" description="Work of the film force on the mechanism since t = 0" causality="output" variability="continuous" initial="calculated">
+    <!-- index 45 -->
+    <ScalarVariable name="film_work" valueReference="53" description="Work of the film force on the mechanism since the start time" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
       <Unknown index="34" dependencies=""/>
@@ -261,22 +264,23 @@
       <Unknown index="42" dependencies=""/>
       <Unknown index="43" dependencies=""/>
       <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

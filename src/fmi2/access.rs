@@ -71,7 +71,7 @@ impl Instance {
                             self.report(
                                 Level::Warning,
                                 &format!(
-                                    "{}: {message}; after the discarded step this is its last                                      valid value, {}",
+                                    "{}: {message}; after the discarded step this is its last valid value, {}",
                                     variable.name,
                                     value.describe()
                                 ),
