@@ -30,14 +30,8 @@ impl Session {
         let lib = &session.fmu.lib;
         unsafe {
             let defined = fmi2Boolean::from(tolerance.is_some());
-            let status = lib.fmi2SetupExperiment(
-                c,
-                defined,
-                tolerance.unwrap_or(0.0),
-                start_s,
-                0,
-                0.0,
-            );
+            let status =
+                lib.fmi2SetupExperiment(c, defined, tolerance.unwrap_or(0.0), start_s, 0, 0.0);
             session.ok(status, "fmi2SetupExperiment");
             session.ok(lib.fmi2EnterInitializationMode(c), "enter init");
         }
@@ -199,7 +193,9 @@ fn bearing_outputs_stay_readable_after_a_discard_with_their_last_valid_values() 
     assert_eq!(after, valid, "the last valid values, bit for bit");
     let warnings = s.messages(fmi2Status_fmi2Warning);
     assert!(
-        warnings.iter().any(|m| m.contains("F_x") && m.contains("last valid value")),
+        warnings
+            .iter()
+            .any(|m| m.contains("F_x") && m.contains("last valid value")),
         "each substituted output is named in a warning: {warnings:?}"
     );
     let status = unsafe { s.fmu.lib.fmi2Terminate(s.c) };
@@ -240,7 +236,11 @@ fn a_discarded_bearing_refuses_steps_but_resets_and_restores() {
         unsafe { s.fmu.lib.fmi2SetFMUstate(s.c, state) },
         "fmi2SetFMUstate from stepFailed",
     );
-    assert_eq!(s.step(0.0, 1e-4), fmi2Status_fmi2OK, "the restored e is valid");
+    assert_eq!(
+        s.step(0.0, 1e-4),
+        fmi2Status_fmi2OK,
+        "the restored e is valid"
+    );
     s.ok(
         unsafe { s.fmu.lib.fmi2FreeFMUstate(s.c, &mut state) },
         "free state",
@@ -329,7 +329,10 @@ fn a_tolerance_the_master_defines_replaces_the_parameter() {
         return;
     };
     let parameter = crank_e_x(None, 1e-4).unwrap();
-    assert_eq!(defined, parameter, "toleranceDefined 1e-4 acts as the parameter 1e-4");
+    assert_eq!(
+        defined, parameter,
+        "toleranceDefined 1e-4 acts as the parameter 1e-4"
+    );
     let tight = crank_e_x(None, 1e-10).unwrap();
     assert_ne!(defined, tight, "and the two tolerances give different runs");
 }
@@ -344,10 +347,16 @@ fn e_is_as_accurate_as_the_tolerance_on_the_clearance_scale() {
         return;
     };
     let c_m = 20e-6;
-    assert!(reference.abs() > 0.01 * c_m, "e moves on the clearance scale: {reference}");
+    assert!(
+        reference.abs() > 0.01 * c_m,
+        "e moves on the clearance scale: {reference}"
+    );
     for tolerance in [1e-5, 1e-7] {
         let e = crank_e_x(None, tolerance).unwrap();
         let error = (e - reference).abs() / c_m;
-        assert!(error < 0.5 * tolerance, "tolerance {tolerance}: |Δe|/c = {error:e}");
+        assert!(
+            error < 0.5 * tolerance,
+            "tolerance {tolerance}: |Δe|/c = {error:e}"
+        );
     }
 }

@@ -18,9 +18,7 @@ impl Instance {
         write: bool,
     ) -> Result<&'static Variable, Status> {
         let Some(variable) = self.info().variable(access, vr) else {
-            return Err(self.fail(&format!(
-                "no {access:?} variable has value reference {vr}"
-            )));
+            return Err(self.fail(&format!("no {access:?} variable has value reference {vr}")));
         };
         if write && !may_set(variable, self.phase) {
             let message = format!(

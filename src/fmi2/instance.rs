@@ -10,9 +10,9 @@
 use super::logging::{Category, Level, Logger};
 use super::machine::{Function, Phase};
 use super::model::{Experiment, ModelObject, StepError};
+use super::state::SavedState;
 use super::variables::ModelInfo;
 use serde::{Deserialize, Serialize};
-use super::state::SavedState;
 use std::collections::HashMap;
 use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -157,7 +157,10 @@ impl Instance {
 
     /// Runs model code, turning a panic into fmi2Error: the model may be half-updated, so the
     /// instance goes to Error, from which fmi2Reset or fmi2SetFMUstate replace the model whole.
-    pub fn call_model<T>(&mut self, f: impl FnOnce(&mut dyn ModelObject) -> T) -> Result<T, Status> {
+    pub fn call_model<T>(
+        &mut self,
+        f: impl FnOnce(&mut dyn ModelObject) -> T,
+    ) -> Result<T, Status> {
         match catch_unwind(AssertUnwindSafe(|| f(self.model.as_mut()))) {
             Ok(value) => Ok(value),
             Err(payload) => {

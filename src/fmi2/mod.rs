@@ -15,8 +15,8 @@
 pub mod abi;
 mod access;
 mod instance;
-mod machine;
 pub mod logging;
+mod machine;
 pub mod model;
 mod resource;
 mod state;

@@ -85,7 +85,10 @@ fn a_model_panic_becomes_an_error_and_reset_recovers() {
         })
     };
     assert_eq!(set(&mut instance, -1.0), Status::Ok);
-    assert_eq!(instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)), Status::Error);
+    assert_eq!(
+        instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)),
+        Status::Error
+    );
     assert_eq!(instance.phase, Phase::Error);
     assert_eq!(
         instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)),
@@ -113,8 +116,14 @@ fn a_state_saved_before_the_panic_restores_step_complete() {
         })
     };
     assert_eq!(set(&mut instance, -1.0), Status::Ok);
-    assert_eq!(instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)), Status::Error);
+    assert_eq!(
+        instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)),
+        Status::Error
+    );
     assert_eq!(instance.set_state(saved), Status::Ok);
-    assert_eq!(instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)), Status::Ok);
+    assert_eq!(
+        instance.call(Function::DoStep, |i| i.do_step(0.0, 0.1)),
+        Status::Ok
+    );
     assert_eq!(instance.free_state(saved), Status::Ok);
 }

@@ -80,7 +80,7 @@ pub fn write_xml() -> Result {
 pub fn build_fmus() -> Result<Vec<PathBuf>> {
     let started = Instant::now();
     build_release()?;
-    let library = target_dir().join("release/liblubejoint.so");
+    let library = crate::zig::build_glibc_baseline()?;
     let binary =
         fs::read(&library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     let out_dir = root().join("fmu-build");
@@ -187,6 +187,15 @@ pub fn reproduce(extra: &[String]) -> Result {
 pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
     run(cargo()
         .current_dir(root())
-        .args(["run", "--release", "-p", "lubejoint-cosim", "--bin", "cosim", "--", subcommand])
+        .args([
+            "run",
+            "--release",
+            "-p",
+            "lubejoint-cosim",
+            "--bin",
+            "cosim",
+            "--",
+            subcommand,
+        ])
         .args(extra))
 }

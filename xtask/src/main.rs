@@ -1,6 +1,7 @@
 //! Project tasks: `cargo xtask <task>`.
 //!
-//! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`
+//! * `fmu`      build the cdylib for glibc >= 2.17 (cargo-zigbuild, see `zig.rs`) and package
+//!   every FMU into `fmu-build/<id>.fmu`
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
@@ -22,6 +23,7 @@ mod harness;
 mod memcheck;
 mod system;
 mod validate;
+mod zig;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -16,10 +16,8 @@ use super::logging::{Level, Logger};
 use super::machine::Function;
 use super::model::ModelEntry;
 use super::resource::parse_resource_location;
-pub use fmi_sys::fmi2::{
-    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2String, fmi2Type,
-};
 use fmi_sys::fmi2::*;
+pub use fmi_sys::fmi2::{fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2String, fmi2Type};
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -49,7 +47,9 @@ fn with_instance(
         return fmi2Status_fmi2Error;
     }
     // SAFETY: live instance, exclusively used by this thread for the duration of the call.
-    match catch_unwind(AssertUnwindSafe(|| unsafe { &mut *instance }.call(function, f))) {
+    match catch_unwind(AssertUnwindSafe(|| {
+        unsafe { &mut *instance }.call(function, f)
+    })) {
         Ok(status) => to_c(status),
         Err(payload) => {
             let message = format!("internal panic: {}", panic_message(payload.as_ref()));

@@ -2,8 +2,8 @@
 
 use super::{c_str, null_argument, slice, slice_mut, with_instance};
 use crate::fmi2::instance::{Instance, Status};
-use crate::fmi2::variables::Access;
 use crate::fmi2::machine::Function;
+use crate::fmi2::variables::Access;
 use fmi_sys::fmi2::*;
 use std::ffi::CString;
 
@@ -84,9 +84,8 @@ pub unsafe extern "C" fn fmi2GetString(
             return null_argument(instance, "vr or value");
         };
         let mut strings = vec![String::new(); vrs.len()];
-        let status = instance.get_values(Access::String, vrs, &mut strings, |m, vr| {
-            m.get_string(vr)
-        });
+        let status =
+            instance.get_values(Access::String, vrs, &mut strings, |m, vr| m.get_string(vr));
         if status != Status::Ok {
             return status;
         }
@@ -229,9 +228,11 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Function::SetRealInputDerivatives, |instance: &mut Instance| {
-        instance.fail("not supported (canInterpolateInputs = false)")
-    })
+    with_instance(
+        c,
+        Function::SetRealInputDerivatives,
+        |instance: &mut Instance| instance.fail("not supported (canInterpolateInputs = false)"),
+    )
 }
 
 /// Not supported (maxOutputDerivativeOrder = 0).
@@ -243,7 +244,9 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Function::GetRealOutputDerivatives, |instance: &mut Instance| {
-        instance.fail("not supported (maxOutputDerivativeOrder = 0)")
-    })
+    with_instance(
+        c,
+        Function::GetRealOutputDerivatives,
+        |instance: &mut Instance| instance.fail("not supported (maxOutputDerivativeOrder = 0)"),
+    )
 }
