@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table in src/fmus by `cargo xtask xml`; do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{8d3a6e2c-5f41-4b7e-9a0d-2c61f4e8b953}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion" version="0.1.0" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="JournalBearing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">

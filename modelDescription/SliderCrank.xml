@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table in src/fmus by `cargo xtask xml`; do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="SliderCrank" guid="{3f7b1c92-6a04-4d8e-b2f5-91e0c47a6d18}" description="Slider-crank mechanism whose piston pin runs in a lubricated clearance joint" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SliderCrank" guid="{3f7b1c92-6a04-4d8e-b2f5-91e0c47a6d18}" description="Slider-crank mechanism whose piston pin runs in a lubricated clearance joint" version="0.1.0" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SliderCrank" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

@@ -245,3 +245,32 @@ fn the_glibc_2_17_build_computes_bit_for_bit_what_the_native_build_does() {
         );
     }
 }
+
+#[test]
+fn the_packaged_model_description_is_the_committed_one_with_version_and_date() {
+    let Some(fmus) = raw_fmus() else {
+        return;
+    };
+    for fmu in &fmus {
+        let packaged = fmu.model_description_xml();
+        let document = roxmltree::Document::parse(&packaged).expect("parses");
+        let root = document.root_element();
+        assert_eq!(root.attribute("version"), Some(env!("CARGO_PKG_VERSION")));
+        let date = root
+            .attribute("generationDateAndTime")
+            .unwrap_or_else(|| panic!("{}: no generationDateAndTime", fmu.identifier));
+        // xs:dateTime in UTC, as the xtask writes it: YYYY-MM-DDThh:mm:ssZ.
+        let shape = date
+            .chars()
+            .map(|c| if c.is_ascii_digit() { 'd' } else { c })
+            .collect::<String>();
+        assert_eq!(shape, "dddd-dd-ddTdd:dd:ddZ", "{date}");
+        // Nothing else differs from the committed file that tests/model_description.rs checks
+        // against the code.
+        let committed_path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("modelDescription/{}.xml", fmu.identifier));
+        let committed = std::fs::read_to_string(committed_path).unwrap();
+        let unstamped = packaged.replace(&format!(" generationDateAndTime=\"{date}\""), "");
+        assert_eq!(unstamped, committed, "{}", fmu.identifier);
+    }
+}

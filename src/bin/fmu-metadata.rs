@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! fmu-metadata list                   model identifiers, one per line
-//! fmu-metadata xml  <modelIdentifier> modelDescription.xml
+//! fmu-metadata xml  <modelIdentifier> [<dateTime>]
+//!                                     modelDescription.xml (generationDateAndTime = dateTime)
 //! fmu-metadata html <modelIdentifier> documentation/index.html
 //! ```
 
@@ -19,19 +20,22 @@ fn main() -> ExitCode {
                 println!("{}", entry.info.model_identifier);
             }
         }
-        [kind @ ("xml" | "html"), identifier] => {
+        [kind @ ("xml" | "html"), identifier, rest @ ..] if rest.len() <= 1 => {
             let Some(info) = find_by_identifier(identifier) else {
                 eprintln!("fmu-metadata: no FMU with modelIdentifier '{identifier}'");
                 return ExitCode::FAILURE;
             };
             if *kind == "xml" {
-                print!("{}", xml::model_description(info));
+                print!(
+                    "{}",
+                    xml::model_description_generated(info, rest.first().copied())
+                );
             } else {
                 print!("{}", xml::documentation(info));
             }
         }
         _ => {
-            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> | html <modelIdentifier>");
+            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> [<dateTime>] | html <modelIdentifier>");
             return ExitCode::FAILURE;
         }
     }

@@ -156,19 +156,32 @@ fn model_structure(out: &mut String, info: &ModelInfo) {
     out.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
 }
 
-/// The complete modelDescription.xml (FMI 2.0, co-simulation only).
+/// The complete modelDescription.xml (FMI 2.0, co-simulation only), as committed under
+/// modelDescription/: `version` is the crate version, and no generationDateAndTime, so the
+/// file depends on the source only.
 pub fn model_description(info: &ModelInfo) -> String {
+    model_description_generated(info, None)
+}
+
+/// [`model_description`] with `generationDateAndTime` = `generated` (an xs:dateTime such as
+/// `2026-12-15T15:37:20Z`), as packaged: the xtask stamps the commit time there, so the same
+/// commit packages the same bytes.
+pub fn model_description_generated(info: &ModelInfo, generated: Option<&str>) -> String {
+    let generated = generated
+        .map(|date| format!(" generationDateAndTime=\"{}\"", escape(date)))
+        .unwrap_or_default();
     let mut out = String::new();
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     out.push_str("<!-- Generated from the variable table in src/fmus by `cargo xtask xml`; do not edit. -->\n");
     let _ = writeln!(
         out,
         "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\" description=\"{}\" \
-         generationTool=\"lubejoint {}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">",
+         version=\"{version}\" generationTool=\"lubejoint {version}\"{generated} \
+         variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">",
         escape(info.model_name),
         escape(info.guid),
         escape(info.description),
-        env!("CARGO_PKG_VERSION"),
+        version = env!("CARGO_PKG_VERSION"),
     );
     let _ = writeln!(
         out,

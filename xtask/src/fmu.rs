@@ -87,15 +87,16 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
     fs::create_dir_all(&out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let mut archives = Vec::new();
+    let generated = generation_date_and_time()?;
     for identifier in model_identifiers()? {
-        let xml = metadata(&["xml", &identifier])?;
         let committed = fs::read_to_string(committed_xml(&identifier)).unwrap_or_default();
-        if committed != xml {
+        if committed != metadata(&["xml", &identifier])? {
             return Err(format!(
                 "{} differs from the code's variable table; run `cargo xtask xml` and commit it",
                 committed_xml(&identifier).display()
             ));
         }
+        let xml = metadata(&["xml", &identifier, &generated])?;
         let html = metadata(&["html", &identifier])?;
         let path = out_dir.join(format!("{identifier}.fmu"));
         let entries: [(String, &[u8]); 3] = [
@@ -112,6 +113,59 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
         started.elapsed().as_secs_f64()
     );
     Ok(archives)
+}
+
+/// The packaged modelDescription's generationDateAndTime: `SOURCE_DATE_EPOCH` when set (the
+/// reproducible-builds convention), else the time of the commit being packaged, so packaging
+/// the same commit twice gives the same file. UTC, as xs:dateTime.
+fn generation_date_and_time() -> Result<String> {
+    let epoch = match std::env::var("SOURCE_DATE_EPOCH") {
+        Ok(value) => value,
+        Err(_) => output(Command::new("git").current_dir(root()).args([
+            "log",
+            "-1",
+            "--format=%ct",
+            "HEAD",
+        ]))?,
+    };
+    let seconds: i64 = epoch
+        .trim()
+        .parse()
+        .map_err(|e| format!("commit time or SOURCE_DATE_EPOCH {epoch:?}: {e}"))?;
+    Ok(utc_date_time(seconds))
+}
+
+/// Seconds since 1970 as `YYYY-MM-DDThh:mm:ssZ` (the proleptic Gregorian calendar, by the
+/// days-to-civil algorithm of H. Hinnant's "chrono-Compatible Low-Level Date Algorithms").
+fn utc_date_time(seconds: i64) -> String {
+    let (days, second_of_day) = (seconds.div_euclid(86_400), seconds.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let day_of_era = z.rem_euclid(146_097);
+    let year_of_era =
+        (day_of_era - day_of_era / 1460 + day_of_era / 36_524 - day_of_era / 146_096) / 365;
+    let day_of_year = day_of_era - (365 * year_of_era + year_of_era / 4 - year_of_era / 100);
+    let mp = (5 * day_of_year + 2) / 153;
+    let day = day_of_year - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = year_of_era + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        second_of_day / 3600,
+        second_of_day / 60 % 60,
+        second_of_day % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn utc_date_time_matches_known_dates() {
+        // Reference values from `date -u -d @<seconds> +%FT%TZ`.
+        assert_eq!(super::utc_date_time(0), "1970-01-01T00:00:00Z");
+        assert_eq!(super::utc_date_time(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(super::utc_date_time(1_781_537_840), "2026-06-15T15:37:20Z");
+    }
 }
 
 /// Zip entry names always use '/', whatever the host, as the FMI standard requires.
