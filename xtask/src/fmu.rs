@@ -192,13 +192,17 @@ pub fn cargo_test(extra: &[String]) -> (Counts, Result) {
     // Cargo's last "test result" line is often a binary without tests (doc tests); CI and
     // people want the total, so the output is passed through and summed.
     let mut counts = Counts::default();
-    let child = cargo()
+    let mut command = cargo();
+    command
         .current_dir(root())
         .args(["test", "--workspace", "--release"])
         .args(extra)
         .env("LUBEJOINT_REQUIRE_FMU", "1")
-        .stdout(Stdio::piped())
-        .spawn();
+        .stdout(Stdio::piped());
+    if let Some(old_root) = crate::old_root::old_glibc_root() {
+        command.env("LUBEJOINT_OLD_GLIBC_ROOT", old_root);
+    }
+    let child = command.spawn();
     let mut child = match child {
         Ok(child) => child,
         Err(e) => return (counts, Err(format!("cannot run cargo test: {e}"))),

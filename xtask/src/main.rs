@@ -21,6 +21,7 @@
 mod fmu;
 mod harness;
 mod memcheck;
+mod old_root;
 mod system;
 mod validate;
 mod zig;

@@ -24,7 +24,7 @@ const ZIGLANG_VERSION: &str = "0.15.2";
 /// The oldest glibc the packaged binary may need.
 pub const GLIBC_VERSION: &str = "2.17";
 
-fn tools_dir() -> PathBuf {
+pub fn tools_dir() -> PathBuf {
     let cache = std::env::var_os("XDG_CACHE_HOME")
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("HOME").map(|home| PathBuf::from(home).join(".cache")))
