@@ -22,7 +22,7 @@ struct Session {
 
 impl Session {
     fn new(identifier: &str, start_s: f64, tolerance: Option<f64>) -> Option<Self> {
-        let fmu = RawFmu::load(&fmu_path(identifier)?);
+        let fmu = RawFmu::load(&fmu_path(identifier)?).expect("the FMU loads");
         let records = Box::new(Records::default());
         let c = fmu.instantiate(c"discard", &records, false);
         assert!(!c.is_null());
@@ -59,7 +59,7 @@ impl Session {
 
     /// Every variable of `causality` in the FMU's own modelDescription.xml.
     fn variables(&self, causality: &str) -> Vec<(String, u32)> {
-        let xml = self.fmu.model_description_xml();
+        let xml = self.fmu.model_description_xml().expect("modelDescription.xml");
         let document = roxmltree::Document::parse(&xml).expect("modelDescription parses");
         document
             .descendants()

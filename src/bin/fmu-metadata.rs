@@ -5,6 +5,7 @@
 //! fmu-metadata xml  <modelIdentifier> [<dateTime>]
 //!                                     modelDescription.xml (generationDateAndTime = dateTime)
 //! fmu-metadata html <modelIdentifier> documentation/index.html
+//! fmu-metadata md   <modelIdentifier> the variable table as Markdown (docs/fmus.md)
 //! ```
 
 use lubejoint::fmi2::xml;
@@ -20,22 +21,25 @@ fn main() -> ExitCode {
                 println!("{}", entry.info.model_identifier);
             }
         }
-        [kind @ ("xml" | "html"), identifier, rest @ ..] if rest.len() <= 1 => {
+        [kind @ ("xml" | "html" | "md"), identifier, rest @ ..] if rest.len() <= 1 => {
             let Some(info) = find_by_identifier(identifier) else {
                 eprintln!("fmu-metadata: no FMU with modelIdentifier '{identifier}'");
                 return ExitCode::FAILURE;
             };
-            if *kind == "xml" {
-                print!(
+            match *kind {
+                "xml" => print!(
                     "{}",
                     xml::model_description_generated(info, rest.first().copied())
-                );
-            } else {
-                print!("{}", xml::documentation(info));
+                ),
+                "html" => print!("{}", xml::documentation(info)),
+                _ => print!("{}", xml::variables_markdown(info)),
             }
         }
         _ => {
-            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> [<dateTime>] | html <modelIdentifier>");
+            eprintln!(
+                "usage: fmu-metadata list | xml <modelIdentifier> [<dateTime>] | \
+                 html <modelIdentifier> | md <modelIdentifier>"
+            );
             return ExitCode::FAILURE;
         }
     }
