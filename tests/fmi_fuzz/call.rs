@@ -101,7 +101,10 @@ impl<'w> Exec<'w> {
                     );
                     let allowed = gate(&[Instantiated]).unwrap_or_else(|| {
                         let bad_stop = stop.is_some_and(|s| s.is_nan() || s < *start);
-                        if !start.is_finite() || bad_stop {
+                        // A defined tolerance must be a relative tolerance in (0, 1).
+                        let bad_tolerance =
+                            tolerance.is_some_and(|t| !(t.is_finite() && t > 0.0 && t < 1.0));
+                        if !start.is_finite() || bad_stop || bad_tolerance {
                             error
                         } else {
                             Allowed::only(OK)
@@ -111,7 +114,7 @@ impl<'w> Exec<'w> {
                         let snap = self.snap(slot);
                         snap.setup = true;
                         snap.time = *start;
-                        snap.last_successful = *start;
+                        snap.last_successful = (*start, *start);
                         snap.stop = *stop;
                     }
                     (status, allowed)
@@ -292,10 +295,10 @@ impl<'w> Exec<'w> {
                         let snap = self.snap(slot);
                         if status == OK {
                             snap.time = t + step;
-                            snap.last_successful = snap.time;
+                            snap.last_successful = (snap.time, snap.time);
                         } else if status == DISCARD_STATUS {
                             snap.phase = StepFailed;
-                            snap.last_successful = snap.time;
+                            snap.last_successful = (snap.time, snap.time + step.max(0.0));
                         }
                     }
                     (status, allowed)
@@ -437,7 +440,8 @@ impl<'w> Exec<'w> {
                 Op::OutputDerivatives(_) => {
                     let (vr, order, mut value) = (0u32, 1, 0.0);
                     let status = lib.fmi2GetRealOutputDerivatives(c, &vr, 1, &order, &mut value);
-                    (status, gate(READABLE).unwrap_or(error))
+                    let phases = [StepComplete, StepFailed, Terminated, Error];
+                    (status, gate(&phases).unwrap_or(error))
                 }
             }
         };

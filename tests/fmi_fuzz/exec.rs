@@ -494,6 +494,13 @@ impl<'w> Exec<'w> {
                 Some(var) if var.causality == Causality::Output => {
                     match output_readable(instance.which, table, snap) {
                         Film::Yes => {}
+                        // After a discarded step an output the model cannot compute at the
+                        // failed inputs is answered with its last value read and fmi2Warning,
+                        // or fmi2Error if it was never read (the instance keeps that record
+                        // across FMU states, which this reference does not follow).
+                        _ if snap.phase == StepFailed => {
+                            allowed = allowed.with(WARNING_STATUS).with(ERROR_STATUS)
+                        }
                         Film::No => return allowed.with(ERROR_STATUS),
                         Film::Maybe => allowed = allowed.with(ERROR_STATUS),
                     }
@@ -556,21 +563,22 @@ impl<'w> Exec<'w> {
             3 => kind == fmi2StatusKind_fmi2Terminated,
             _ => false,
         };
-        let allowed = if supported && null_value {
-            error
-        } else if let Some(closed) = closed {
+        // A status the slave cannot give is fmi2Discard (FMI 2.0 section 2.1.3), not an error.
+        let allowed = if let Some(closed) = closed {
             closed
+        } else if supported && null_value {
+            error
         } else if supported {
             Allowed::only(OK)
         } else {
-            error
+            Allowed::only(DISCARD_STATUS)
         };
         if status == OK && supported && slot < 2 {
             if let Some(snap) = self.slots[slot].as_ref().and_then(|i| i.snap.as_ref()) {
-                if function == 1 && !same(real, snap.last_successful) {
+                let (first, last) = snap.last_successful;
+                if function == 1 && !(same(real, first) || (first..=last).contains(&real)) {
                     return fail(format!(
-                        "last successful time {real} != {}",
-                        snap.last_successful
+                        "last successful time {real} is not in [{first}, {last}]"
                     ));
                 }
                 if function == 3 && boolean != 0 {

@@ -36,7 +36,9 @@ pub(crate) struct Snap {
     pub(crate) time: f64,
     pub(crate) stop: Option<f64>,
     pub(crate) setup: bool,
-    pub(crate) last_successful: f64,
+    /// fmi2LastSuccessfulTime lies in this range: one time, except after a discarded
+    /// SliderCrank step, which commits its internal steps up to some time within the step.
+    pub(crate) last_successful: (f64, f64),
     /// Passed exit of initialization (the SliderCrank has its mechanism then).
     pub(crate) initialized: bool,
     pub(crate) reals: HashMap<u32, f64>,
@@ -50,7 +52,7 @@ impl Snap {
             time: 0.0,
             stop: None,
             setup: false,
-            last_successful: 0.0,
+            last_successful: (0.0, 0.0),
             initialized: false,
             reals: HashMap::new(),
             ints: HashMap::new(),
