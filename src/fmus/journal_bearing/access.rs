@@ -126,7 +126,7 @@ impl CoSimModel for JournalBearing {
         let Some(film) = &self.film else {
             return Ok(());
         };
-        let spec = self.parameters.spec()?;
+        let spec = self.parameters.spec().map_err(|e| e.to_string())?;
         let fresh = Film::new(self.parameters.geometry(), &spec).map_err(|e| e.to_string())?;
         if film.same_model(&fresh) {
             Ok(())
@@ -141,7 +141,7 @@ impl CoSimModel for JournalBearing {
         match self.output() {
             Ok(_) => Ok(()),
             Err(Failure::Film(message)) => Err(StepError::Discard(message)),
-            Err(Failure::Parameter(message)) => Err(StepError::Error(message)),
+            Err(Failure::Parameter(error)) => Err(StepError::Error(error.to_string())),
         }
     }
 

@@ -14,6 +14,7 @@ use crate::physics::{
     BearingGeometry, Cavitation, Film, FilmCoefficients, FilmError, FilmModel, FilmOutput,
     FilmSpec, FiniteOptions, Kinematics, Quadrature,
 };
+use super::ParameterError;
 use serde::{Deserialize, Serialize};
 use variables::*;
 
@@ -44,7 +45,7 @@ enum Evaluation {
 /// Why the outputs cannot be computed.
 enum Failure {
     /// Bad parameters: not recoverable by other inputs.
-    Parameter(String),
+    Parameter(ParameterError),
     /// These inputs have no film (collapse, non-finite) or the model failed on them.
     Film(String),
 }
@@ -52,7 +53,8 @@ enum Failure {
 impl Failure {
     fn message(self) -> String {
         match self {
-            Failure::Parameter(m) | Failure::Film(m) => m,
+            Failure::Parameter(e) => e.to_string(),
+            Failure::Film(m) => m,
         }
     }
 }
@@ -110,7 +112,12 @@ impl Default for JournalBearing {
 const MAX_QUADRATURE_POINTS: usize = 100_000;
 
 /// An integer parameter as a count in `min..=max`.
-fn count(name: &str, value: i32, min: usize, max: usize) -> Result<usize, String> {
+fn count(
+    name: &'static str,
+    value: i32,
+    min: usize,
+    max: usize,
+) -> Result<usize, ParameterError> {
     usize::try_from(value)
         .ok()
         .filter(|n| (min..=max).contains(n))
@@ -120,11 +127,11 @@ fn count(name: &str, value: i32, min: usize, max: usize) -> Result<usize, String
             } else {
                 format!("in {min}..={max}")
             };
-            format!("parameter {name} = {value} is invalid: must be {range}")
+            ParameterError::new(name, value, format!("must be {range}"))
         })
 }
 
-fn enum_item(name: &str, vr: ValueRef, value: i32) -> Result<(), String> {
+fn enum_item(name: &'static str, vr: ValueRef, value: i32) -> Result<(), ParameterError> {
     let variable = variable(vr);
     match variable.ty {
         VarType::Enumeration { declared, .. } if declared.item(value).is_none() => {
@@ -133,12 +140,23 @@ fn enum_item(name: &str, vr: ValueRef, value: i32) -> Result<(), String> {
                 .iter()
                 .map(|i| format!("{} = {}", i.value, i.name))
                 .collect();
-            Err(format!(
-                "parameter {name} = {value} is invalid: must be one of {}",
-                items.join(", ")
-            ))
+            let reason = format!("must be one of {}", items.join(", "));
+            Err(ParameterError::new(name, value, reason))
         }
         _ => Ok(()),
+    }
+}
+
+/// A physics parameter error as the FMU's: the physics names its parameters as the variable
+/// table does (D, L, c, mu, n_theta, n_z, ...).
+fn parameter_error(error: FilmError) -> ParameterError {
+    match error {
+        FilmError::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => ParameterError::new(name, value, reason),
+        other => ParameterError::new("?", "?", other.to_string()),
     }
 }
 
@@ -161,7 +179,7 @@ impl Parameters {
 
     /// The film spec these parameters select; every integer parameter is checked, whether the
     /// selected model uses it or not, so a bad value never lies dormant.
-    fn spec(&self) -> Result<FilmSpec, String> {
+    fn spec(&self) -> Result<FilmSpec, ParameterError> {
         enum_item("model", MODEL, self.model)?;
         enum_item("quadrature", QUADRATURE, self.quadrature)?;
         enum_item("cavitation", CAVITATION, self.cavitation)?;
@@ -188,7 +206,7 @@ impl Parameters {
             cavitation,
             ..FiniteOptions::default()
         };
-        finite.validate().map_err(|e| e.to_string())?;
+        finite.validate().map_err(parameter_error)?;
         Ok(match self.model {
             MODEL_SOMMERFELD => FilmSpec::Sommerfeld,
             MODEL_GUMBEL => FilmSpec::Gumbel,
@@ -215,7 +233,7 @@ impl JournalBearing {
         if self.film.is_none() {
             let spec = self.parameters.spec().map_err(Failure::Parameter)?;
             let film = Film::new(self.parameters.geometry(), &spec)
-                .map_err(|e| Failure::Parameter(e.to_string()))?;
+                .map_err(|e| Failure::Parameter(parameter_error(e)))?;
             self.film = Some(film);
         }
         Ok(self.film.as_mut().expect("just built"))
