@@ -154,6 +154,8 @@ impl Case {
             item("drive", drive),
             real("crank_speed_0", speed),
             real("tolerance", self.integrator_rtol),
+            // The scale of the crank's absolute tolerances on e and v: the bearing's clearance.
+            real("clearance", geometry.clearance_m),
         ];
         CoSimulationSetup {
             bearing_fmu: self.bearing_fmu.clone(),
