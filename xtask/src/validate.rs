@@ -15,6 +15,19 @@ fn requirements() -> PathBuf {
 /// venv is brought up to date again.
 const STAMP: &str = "lubejoint-requirements.txt";
 
+/// `python -m pip install`, quietly, to which the caller adds what to install.
+pub fn pip_install(python: &std::path::Path) -> Command {
+    let mut command = Command::new(python);
+    command.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    command
+}
+
 /// The project-local virtual environment (git-ignored), created on first use, with
 /// `tests/fmpy/requirements.txt` installed.
 pub fn venv() -> Result<PathBuf> {
@@ -54,16 +67,7 @@ pub fn venv() -> Result<PathBuf> {
         requirements_path.display(),
         venv.display()
     );
-    run(Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "-r",
-        ])
-        .arg(&requirements_path))?;
+    run(pip_install(&python).arg("-r").arg(&requirements_path))?;
     std::fs::write(&stamp, &wanted)
         .map_err(|e| format!("cannot write {}: {e}", stamp.display()))?;
     Ok(venv)

@@ -72,15 +72,8 @@ fn zig() -> Result<PathBuf> {
         dir.display()
     );
     let python = validate::venv()?.join("bin/python");
-    run(Command::new(python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "--upgrade",
-        ])
+    run(validate::pip_install(&python)
+        .arg("--upgrade")
         .arg("--target")
         .arg(&dir)
         .arg(format!("ziglang=={ZIGLANG_VERSION}")))?;
