@@ -13,7 +13,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Terminated
 
 import master
-from fmu_tools import DISCARD, ERROR, OK, LogCapture
+from fmu_tools import DISCARD, ERROR, OK, WARNING, LogCapture
 
 STEP = 1e-6
 CRANK_OUTPUTS = ("q", "q_dot", "A", "X", "e_x", "e_y", "v_x", "v_y", "omega")
@@ -280,9 +280,11 @@ def test_film_collapse_discards_the_step(bearing, capture):
 
 def test_simulate_fmu_reports_a_collapse_through_its_logger(bearing):
     """fmpy.simulate_fmu driving the journal into the wall: fmi2DoStep returns fmi2Discard
-    with the FMU's reason in fmpy's logger. fmpy then (the FMU did not ask to terminate)
-    samples the outputs again at the last successful time; with the inputs in the wall there
-    is no film force, which the FMU answers with fmi2Error (documented), and fmpy raises."""
+    with the FMU's reason in fmpy's logger. fmpy then (the FMU did not ask to terminate: a
+    master may retry with a smaller step) samples the outputs again at the last successful
+    time: the FMU answers each with fmi2Warning and its last valid value, named in a warning.
+    fmpy then sets the inputs again without restoring a state, which FMI 2.0 does not allow
+    after a discard (stepFailed), so the FMU answers fmi2Error and fmpy raises there."""
     messages = []
 
     def logger(_component, _instance, status, category, message):
@@ -294,10 +296,14 @@ def test_simulate_fmu_reports_a_collapse_through_its_logger(bearing):
     with pytest.raises(FMICallException) as error:
         fmpy.simulate_fmu(str(bearing.path), input=signals, stop_time=2e-3,
                           output_interval=1e-4, logger=logger)
-    assert (error.value.function, error.value.status) == ("fmi2GetReal", ERROR)
+    assert (error.value.function, error.value.status) == ("fmi2SetReal", ERROR)
     # e_x reaches c at t = 1.5e-3 s: the step from there is the one discarded.
-    discard, failure = messages
+    discard, *warnings, failure = messages
     assert discard[:2] == (DISCARD, "logStatusDiscard")
-    assert discard[2].startswith("fmi2DoStep at t = 0.0015: film collapse: ")
+    assert discard[2].startswith("fmi2DoStep: at t = 0.0015: film collapse: ")
+    assert warnings, "the outputs were read after the discard"
+    for status, category, message in warnings:
+        assert (status, category) == (WARNING, "logStatusWarning")
+        assert message.startswith("fmi2GetReal: ") and "last valid value" in message
     assert failure[:2] == (ERROR, "logStatusError")
-    assert failure[2].startswith("fmi2GetReal: ") and "film collapse" in failure[2]
+    assert failure[2].startswith("fmi2SetReal: not allowed in state StepFailed")
