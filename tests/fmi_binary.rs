@@ -252,7 +252,9 @@ fn the_packaged_model_description_is_the_committed_one_with_version_and_date() {
         return;
     };
     for fmu in &fmus {
-        let packaged = fmu.model_description_xml().expect("the archive has modelDescription.xml");
+        let packaged = fmu
+            .model_description_xml()
+            .expect("the archive has modelDescription.xml");
         let document = roxmltree::Document::parse(&packaged).expect("parses");
         let root = document.root_element();
         assert_eq!(root.attribute("version"), Some(env!("CARGO_PKG_VERSION")));

@@ -59,7 +59,10 @@ impl Session {
 
     /// Every variable of `causality` in the FMU's own modelDescription.xml.
     fn variables(&self, causality: &str) -> Vec<(String, u32)> {
-        let xml = self.fmu.model_description_xml().expect("modelDescription.xml");
+        let xml = self
+            .fmu
+            .model_description_xml()
+            .expect("modelDescription.xml");
         let document = roxmltree::Document::parse(&xml).expect("modelDescription parses");
         document
             .descendants()

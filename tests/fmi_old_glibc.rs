@@ -132,7 +132,7 @@ fn the_packaged_fmus_load_and_compute_the_same_on_glibc_2_31() {
             .unwrap()
             .to_owned();
         assert!(
-            glibc.starts_with("2.") && glibc < "2.35".to_owned(),
+            glibc.starts_with("2.") && glibc.as_str() < "2.35",
             "root glibc {glibc}"
         );
         // Python's repr of a float round-trips exactly.

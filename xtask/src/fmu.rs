@@ -178,17 +178,6 @@ fn utc_date_time(seconds: i64) -> String {
     )
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn utc_date_time_matches_known_dates() {
-        // Reference values from `date -u -d @<seconds> +%FT%TZ`.
-        assert_eq!(super::utc_date_time(0), "1970-01-01T00:00:00Z");
-        assert_eq!(super::utc_date_time(951_782_400), "2000-02-29T00:00:00Z");
-        assert_eq!(super::utc_date_time(1_781_537_840), "2026-06-15T15:37:20Z");
-    }
-}
-
 /// Zip entry names always use '/', whatever the host, as the FMI standard requires.
 fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
     let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
@@ -277,4 +266,15 @@ pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
             subcommand,
         ])
         .args(extra))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn utc_date_time_matches_known_dates() {
+        // Reference values from `date -u -d @<seconds> +%FT%TZ`.
+        assert_eq!(super::utc_date_time(0), "1970-01-01T00:00:00Z");
+        assert_eq!(super::utc_date_time(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(super::utc_date_time(1_781_537_840), "2026-06-15T15:37:20Z");
+    }
 }

@@ -143,10 +143,11 @@ macro_rules! export_fmi2 {
             visible: $crate::fmi2::abi::fmi2Boolean,
             logging_on: $crate::fmi2::abi::fmi2Boolean,
         ) -> $crate::fmi2::abi::fmi2Component {
+            let registry: &[$crate::fmi2::ModelEntry] = $registry;
             // SAFETY: the caller's contract, passed on unchanged.
             unsafe {
                 $crate::fmi2::abi::instantiate(
-                    $registry,
+                    registry,
                     instance_name,
                     fmu_type,
                     fmu_guid,

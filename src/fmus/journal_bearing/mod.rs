@@ -9,12 +9,12 @@
 mod access;
 pub mod variables;
 
+use super::ParameterError;
 use crate::fmi2::{CoSimModel, ValueRef, VarType, Variable};
 use crate::physics::{
     BearingGeometry, Cavitation, Film, FilmCoefficients, FilmError, FilmModel, FilmOutput,
     FilmSpec, FiniteOptions, Kinematics, Quadrature,
 };
-use super::ParameterError;
 use serde::{Deserialize, Serialize};
 use variables::*;
 
@@ -112,12 +112,7 @@ impl Default for JournalBearing {
 const MAX_QUADRATURE_POINTS: usize = 100_000;
 
 /// An integer parameter as a count in `min..=max`.
-fn count(
-    name: &'static str,
-    value: i32,
-    min: usize,
-    max: usize,
-) -> Result<usize, ParameterError> {
+fn count(name: &'static str, value: i32, min: usize, max: usize) -> Result<usize, ParameterError> {
     usize::try_from(value)
         .ok()
         .filter(|n| (min..=max).contains(n))
