@@ -1,7 +1,8 @@
 //! Project tasks: `cargo xtask <task>`.
 //!
-//! * `fmu`      build the cdylib for glibc >= 2.17 (cargo-zigbuild, see `zig.rs`) and package
-//!   every FMU into `fmu-build/<id>.fmu`
+//! * `fmu`      build the cdylib for glibc >= 2.17 (cargo-zigbuild, see `zig.rs`), package
+//!   every FMU into `fmu-build/<id>.fmu`, and the coupled system with them into
+//!   `fmu-build/SliderCrankBearing.ssp` (from `ssp/`)
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `test`     `fmu`, `validate`, `cargo test --release` with the FMU tests required to run,
@@ -22,6 +23,7 @@ mod fmu;
 mod harness;
 mod memcheck;
 mod old_root;
+mod ssp;
 mod system;
 mod validate;
 mod zig;
