@@ -242,7 +242,7 @@ impl Parameters {
 
     /// The selected supply. Every supply parameter is checked (as the grooves would use it),
     /// whichever supply is selected.
-    fn supply(&self) -> Result<Supply, String> {
+    fn supply(&self) -> Result<Supply, ParameterError> {
         let grooves = Supply::AxialGrooves {
             pressure_pa: self.supply_pressure_pa,
             count: count("groove_count", self.groove_count, 1, 8)?,
@@ -254,7 +254,7 @@ impl Parameters {
             ..FiniteOptions::default()
         }
         .validate()
-        .map_err(|e| e.to_string())?;
+        .map_err(parameter_error)?;
         Ok(match self.supply {
             SUPPLY_MAX_FILM_LINE => Supply::MaxFilmLine {
                 pressure_pa: self.supply_pressure_pa,
