@@ -355,8 +355,10 @@ film) or axial_grooves (groove_count grooves fixed in the bearing, the first cen
 groove_angle, each groove_width wide, the full length, p = supply_pressure over them).
 side_flow is the flow out of both ends of the film, supply_flow the flow delivered by the
 supply (the two are equal in a steady state with the reynolds cavitation).</li>
-<li>fmi2GetDirectionalDerivative gives dF/de = -K, dF/dv = -C, dF/domega, and the derivatives of
-eps and h_min (undefined at e = 0).</li>
+<li>fmi2GetDirectionalDerivative answers every output/input pair of ModelStructure: exactly for
+F (dF/de = -K, dF/dv = -C, dF/domega), eps and h_min (0 at e = 0, where |e| has a corner), and by
+an internal central difference of the model for every other output. It never changes the cached
+outputs or the finite model's warm start.</li>
 </ul>
 <p>Reference: Daniel, Machado &amp; Cavalca, Mech. Mach. Theory 99 (2016) 19-36.</p>
 "#;
