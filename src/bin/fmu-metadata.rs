@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! fmu-metadata list                   model identifiers, one per line
-//! fmu-metadata xml  <modelIdentifier> modelDescription.xml
+//! fmu-metadata xml  <modelIdentifier> [<dateTime>]
+//!                                     modelDescription.xml (generationDateAndTime = dateTime)
 //! fmu-metadata html <modelIdentifier> documentation/index.html
 //! fmu-metadata md   <modelIdentifier> the variable table as Markdown (docs/fmus.md)
 //! ```
@@ -20,19 +21,25 @@ fn main() -> ExitCode {
                 println!("{}", entry.info.model_identifier);
             }
         }
-        [kind @ ("xml" | "html" | "md"), identifier] => {
+        [kind @ ("xml" | "html" | "md"), identifier, rest @ ..] if rest.len() <= 1 => {
             let Some(info) = find_by_identifier(identifier) else {
                 eprintln!("fmu-metadata: no FMU with modelIdentifier '{identifier}'");
                 return ExitCode::FAILURE;
             };
             match *kind {
-                "xml" => print!("{}", xml::model_description(info)),
+                "xml" => print!(
+                    "{}",
+                    xml::model_description_generated(info, rest.first().copied())
+                ),
                 "html" => print!("{}", xml::documentation(info)),
                 _ => print!("{}", xml::variables_markdown(info)),
             }
         }
         _ => {
-            eprintln!("usage: fmu-metadata list | xml <modelIdentifier> | html <modelIdentifier> | md <modelIdentifier>");
+            eprintln!(
+                "usage: fmu-metadata list | xml <modelIdentifier> [<dateTime>] | \
+                 html <modelIdentifier> | md <modelIdentifier>"
+            );
             return ExitCode::FAILURE;
         }
     }

@@ -1,4 +1,5 @@
 //! The `fmuResourceLocation` argument of fmi2Instantiate.
+#![forbid(unsafe_code)]
 
 use percent_encoding::percent_decode_str;
 use std::path::PathBuf;
