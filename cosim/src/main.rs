@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use lubejoint::mechanism::{CrankDrive, GravityDirection};
-use lubejoint::physics::{Cavitation, Quadrature};
+use lubejoint::physics::{Cavitation, FiniteMesh, Quadrature, MAX_ACCURACY, MIN_ACCURACY};
 use lubejoint_cosim::master::{write_csv, Coupling};
 use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
 
@@ -149,6 +149,16 @@ enum DriveArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum MeshArg {
+    /// Cells chosen and graded by the model for --accuracy (the FMU's default)
+    Adaptive,
+    /// --cells uniform cells turning with the line of centres
+    Uniform,
+    /// --cells uniform cells fixed in the bearing frame (the paper's mesh)
+    Paper,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum GravityArg {
     /// Along +X, the slider axis (the paper)
     AlongX,
@@ -169,9 +179,16 @@ struct RunArgs {
     /// Cavitation treatment of the finite model
     #[arg(long, value_enum, default_value = "reynolds")]
     cavitation: CavitationArg,
-    /// Finite-volume mesh, cells around x cells along (paper: 30x30)
-    #[arg(long, default_value = "30x30", value_parser = parse_mesh)]
-    mesh: (usize, usize),
+    /// How the finite model lays out its cells: adaptive picks them for --accuracy; uniform
+    /// (turning with the line of centres) and paper (fixed in the bearing) use --cells
+    #[arg(long, value_enum, default_value = "adaptive")]
+    mesh: MeshArg,
+    /// Target relative error of the finite model's force with --mesh adaptive (1e-4 ... 0.1)
+    #[arg(long, default_value_t = 0.01)]
+    accuracy: f64,
+    /// Cells of --mesh uniform or paper, around x along (paper: 30x30)
+    #[arg(long, default_value = "30x30", value_parser = parse_cells)]
+    cells: (usize, usize),
     /// How the dynamic model integrates the pressure
     #[arg(long, value_enum, default_value = "exact")]
     quadrature: QuadratureArg,
@@ -216,20 +233,22 @@ struct RunArgs {
     out: PathBuf,
 }
 
-fn parse_mesh(text: &str) -> Result<(usize, usize), String> {
+fn parse_cells(text: &str) -> Result<(usize, usize), String> {
     let (a, b) = text
         .split_once('x')
-        .ok_or_else(|| format!("mesh '{text}' is not of the form N_THETAxN_Z, e.g. 30x30"))?;
+        .ok_or_else(|| format!("cells '{text}' is not of the form N_THETAxN_Z, e.g. 30x30"))?;
     let parse = |s: &str| {
         s.trim()
             .parse::<usize>()
-            .map_err(|_| format!("mesh '{text}': '{s}' is not a whole number"))
+            .map_err(|_| format!("cells '{text}': '{s}' is not a whole number"))
     };
-    let mesh = (parse(a)?, parse(b)?);
-    if mesh.0 < 4 || mesh.1 < 4 {
-        return Err(format!("mesh '{text}': at least 4 cells in each direction"));
+    let cells = (parse(a)?, parse(b)?);
+    if cells.0 < 4 || cells.1 < 4 {
+        return Err(format!(
+            "cells '{text}': at least 4 cells in each direction"
+        ));
     }
-    Ok(mesh)
+    Ok(cells)
 }
 
 fn positive(name: &str, value: f64) -> Result<(), String> {
@@ -261,8 +280,20 @@ impl RunArgs {
                 points: self.rectangle_points,
             },
         };
-        case.finite.n_theta = self.mesh.0;
-        case.finite.n_z = self.mesh.1;
+        if !(MIN_ACCURACY..=MAX_ACCURACY).contains(&self.accuracy) {
+            return Err(format!(
+                "--accuracy must be in [{MIN_ACCURACY:e}, {MAX_ACCURACY}], got {}",
+                self.accuracy
+            ));
+        }
+        case.finite.mesh = match self.mesh {
+            MeshArg::Adaptive => FiniteMesh::Adaptive,
+            MeshArg::Uniform => FiniteMesh::Uniform,
+            MeshArg::Paper => FiniteMesh::Paper,
+        };
+        case.finite.accuracy = self.accuracy;
+        case.finite.n_theta = self.cells.0;
+        case.finite.n_z = self.cells.1;
         case.finite.cavitation = match self.cavitation {
             CavitationArg::Reynolds => Cavitation::Reynolds,
             CavitationArg::Clip => Cavitation::Clip,

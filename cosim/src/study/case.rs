@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::master::{self, CoSimulationSetup, Coupling, Parameter};
 use lubejoint::mechanism::{CrankDrive, GravityDirection, Parameters};
-use lubejoint::physics::{Cavitation, FilmSpec, FiniteOptions, Quadrature};
+use lubejoint::physics::{Cavitation, FilmSpec, FiniteMesh, FiniteOptions, Quadrature};
 
 /// Which film model, as the CLI and the FMU's `model` enumeration name them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -107,6 +107,11 @@ impl Case {
             Cavitation::Reynolds => "reynolds",
             Cavitation::Clip => "clip",
         };
+        let mesh = match self.finite.mesh {
+            FiniteMesh::Adaptive => "adaptive",
+            FiniteMesh::Uniform => "uniform",
+            FiniteMesh::Paper => "paper",
+        };
         let model = match self.model {
             ModelChoice::Sommerfeld => "sommerfeld",
             ModelChoice::Gumbel => "gumbel",
@@ -127,6 +132,8 @@ impl Case {
             integer("n_theta", self.finite.n_theta as i32),
             integer("n_z", self.finite.n_z as i32),
             item("cavitation", cavitation),
+            item("mesh", mesh),
+            real("accuracy", self.finite.accuracy),
         ];
         let m = &self.mechanism;
         let (drive, speed) = match m.drive {

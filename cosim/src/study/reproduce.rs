@@ -10,7 +10,7 @@ use super::errors::{Basis, Reading};
 use super::fidelity::{self, FidelityRow};
 use super::{errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 use crate::master::{CommunicationPoint, Coupling, MasterError};
-use lubejoint::physics::BearingGeometry;
+use lubejoint::physics::{BearingGeometry, FiniteMesh, FiniteOptions};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -40,11 +40,62 @@ fn zoh_step_budget(model: ModelChoice) -> usize {
     }
 }
 
+/// The two Finite solutions the other models are compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Reference {
+    /// The paper's own reference: 30 × 30 uniform cells fixed in the bearing frame.
+    PaperMesh,
+    /// The mesh-converged solution: the adaptive mesh at accuracy 1e-3.
+    Converged,
+}
+
+impl Reference {
+    const ALL: [Reference; 2] = [Reference::PaperMesh, Reference::Converged];
+
+    fn name(self) -> &'static str {
+        match self {
+            Reference::PaperMesh => "paper_mesh",
+            Reference::Converged => "converged",
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Reference::PaperMesh => "finite (paper mesh)",
+            Reference::Converged => "finite (converged)",
+        }
+    }
+
+    /// The Finite options of this reference, from the template's (cavitation, tolerance).
+    fn options(self, template: &FiniteOptions) -> FiniteOptions {
+        let mut options = *template;
+        match self {
+            Reference::PaperMesh => {
+                options.mesh = FiniteMesh::Paper;
+                options.n_theta = 30;
+                options.n_z = 30;
+            }
+            Reference::Converged => {
+                options.mesh = FiniteMesh::Adaptive;
+                options.accuracy = 1e-3;
+            }
+        }
+        options
+    }
+}
+
+/// The reading and basis of Eq. 26 in REPORT.md's main tables (the CSV has all four): the
+/// paper sums over points in time, and the ratio of RMS values is the usual relative error.
+const MAIN_READING: Reading = Reading::RmsRatio;
+const MAIN_BASIS: Basis = Basis::Time;
+
 /// One finished run of the study.
 struct Run {
     ld: f64,
     label: String,
     model: ModelChoice,
+    /// Which reference a Finite run is (None for the other models).
+    reference: Option<Reference>,
     /// The FVM without circumferential flow: Table 8's reference, not in Tables 3-7 or 9.
     short_bearing_equation: bool,
     coupling: &'static str,
@@ -71,38 +122,60 @@ pub fn reproduce(
     let mut runs: Vec<Run> = Vec::new();
     for &ld in &options.ratios {
         for &model in &options.models {
-            let mut case = options.template.clone();
-            case.model = model;
-            case.length_to_diameter = ld;
-            on_case(&format!("{} at L/D = {ld}", model.name()));
-            let result = run_case(&case, progress)?;
-            runs.push(Run {
-                ld,
-                label: model.name().to_string(),
-                model,
-                short_bearing_equation: false,
-                coupling: coupling_name(&case.coupling),
-                result,
-            });
+            let references: &[Option<Reference>] = if model == ModelChoice::Finite {
+                &[Some(Reference::PaperMesh), Some(Reference::Converged)]
+            } else {
+                &[None]
+            };
+            for &reference in references {
+                let mut case = options.template.clone();
+                case.model = model;
+                case.length_to_diameter = ld;
+                let label = match reference {
+                    Some(reference) => {
+                        case.finite = reference.options(&options.template.finite);
+                        reference.label().to_string()
+                    }
+                    None => model.name().to_string(),
+                };
+                on_case(&format!("{label} at L/D = {ld}"));
+                let result = run_case(&case, progress)?;
+                runs.push(Run {
+                    ld,
+                    label,
+                    model,
+                    reference,
+                    short_bearing_equation: false,
+                    coupling: coupling_name(&case.coupling),
+                    result,
+                });
+            }
         }
         // Table 8: the Dynamic model against the FVM solution of the short-bearing equation.
         if (ld - 0.2).abs() < 1e-9 && options.models.contains(&ModelChoice::Dynamic) {
-            let mut case = options.template.clone();
-            case.model = ModelChoice::Finite;
-            case.length_to_diameter = ld;
-            case.finite.circumferential_flow = false;
-            // The FMU does not expose this research option, so this one run is monolithic.
-            case.coupling = CaseCoupling::Monolithic;
-            on_case(&format!("short-bearing FVM at L/D = {ld}"));
-            let result = run_case(&case, progress)?;
-            runs.push(Run {
-                ld,
-                label: "finite (short-bearing equation)".into(),
-                model: ModelChoice::Finite,
-                short_bearing_equation: true,
-                coupling: coupling_name(&case.coupling),
-                result,
-            });
+            for reference in Reference::ALL {
+                let mut case = options.template.clone();
+                case.model = ModelChoice::Finite;
+                case.length_to_diameter = ld;
+                case.finite = reference.options(&options.template.finite);
+                case.finite.circumferential_flow = false;
+                // The FMU does not expose this research option, so these runs are monolithic.
+                case.coupling = CaseCoupling::Monolithic;
+                on_case(&format!(
+                    "short-bearing FVM ({}) at L/D = {ld}",
+                    reference.name()
+                ));
+                let result = run_case(&case, progress)?;
+                runs.push(Run {
+                    ld,
+                    label: format!("finite, short-bearing equation ({})", reference.name()),
+                    model: ModelChoice::Finite,
+                    reference: Some(reference),
+                    short_bearing_equation: true,
+                    coupling: coupling_name(&case.coupling),
+                    result,
+                });
+            }
         }
     }
     let window = compared_window(&options.template);
@@ -152,7 +225,7 @@ fn write_outputs(
     fidelity_rows: &[FidelityRow],
     window: (f64, f64),
 ) -> Result<PathBuf, MasterError> {
-    let mut errors_csv = String::from("ld,model,eps_x,eps_y,F_x,F_y\n");
+    let mut errors_csv = String::from("ld,model,reference,reading,basis,eps_x,eps_y,F_x,F_y\n");
     let mut timings_csv = String::from("ld,model,coupling,wall_s,steps,force_evaluations\n");
     let mut report = String::new();
     writeln!(
@@ -171,68 +244,89 @@ fn write_outputs(
         "## Global errors (Eq. 26) against the Finite model, %\n"
     )
     .unwrap();
+    writeln!(report, "{}", EQ_26_TEXT).unwrap();
     for (key, ratio_runs) in &by_ratio {
         let ld = ratio_runs[0].ld;
-        let reference = ratio_runs
-            .iter()
-            .find(|r| r.model == ModelChoice::Finite && !r.short_bearing_equation);
-        writeln!(report, "### L/D = {key}\n").unwrap();
-        writeln!(
-            report,
-            "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |"
-        )
-        .unwrap();
-        writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
-        // The Finite runs are the references (Tables 3-7, and Table 8 below).
-        for run in ratio_runs.iter().filter(|r| r.model != ModelChoice::Finite) {
-            let ours_row = reference.and_then(|reference| {
-                errors::global_errors_percent(
-                    &run.result.samples,
-                    &reference.result.samples,
-                    window,
-                    Reading::RmsRatio,
-                    Basis::CrankAngle,
-                )
-            });
-            let paper_row = paper::global_error_percent(run.model, ld);
-            if let Some(e) = ours_row {
-                writeln!(
-                    errors_csv,
-                    "{ld},{},{:.3},{:.3},{:.3},{:.3}",
-                    run.label, e[0], e[1], e[2], e[3]
-                )
-                .unwrap();
+        let reference_run = |reference: Reference, short_bearing_equation: bool| {
+            ratio_runs.iter().find(|r| {
+                r.reference == Some(reference) && r.short_bearing_equation == short_bearing_equation
+            })
+        };
+        // Every reading and basis into the CSV, the main one into the report.
+        let mut errors_of = |run: &Run, reference: Reference, short: bool| -> Option<[f64; 4]> {
+            let reference_run = reference_run(reference, short)?;
+            for reading in Reading::ALL {
+                for basis in Basis::ALL {
+                    if let Some(e) = errors::global_errors_percent(
+                        &run.result.samples,
+                        &reference_run.result.samples,
+                        window,
+                        reading,
+                        basis,
+                    ) {
+                        writeln!(
+                            errors_csv,
+                            "{ld},{},{},{},{},{:.3},{:.3},{:.3},{:.3}",
+                            run.label,
+                            reference.name(),
+                            reading.name(),
+                            basis.name(),
+                            e[0],
+                            e[1],
+                            e[2],
+                            e[3]
+                        )
+                        .unwrap();
+                    }
+                }
             }
+            errors::global_errors_percent(
+                &run.result.samples,
+                &reference_run.result.samples,
+                window,
+                MAIN_READING,
+                MAIN_BASIS,
+            )
+        };
+        writeln!(report, "### L/D = {key}\n").unwrap();
+        writeln!(report, "{TABLE_HEAD}").unwrap();
+        for run in ratio_runs.iter().filter(|r| r.model != ModelChoice::Finite) {
+            let paper_mesh = errors_of(run, Reference::PaperMesh, false);
+            let converged = errors_of(run, Reference::Converged, false);
+            let paper_row = paper::global_error_percent(run.model, ld);
             writeln!(
                 report,
-                "| {} | {} | {} |",
+                "| {} | {} | {} | {} |",
                 run.label,
-                cells(ours_row),
+                cells(paper_mesh),
+                cells(converged),
                 cells(paper_row)
             )
             .unwrap();
         }
+        // The paper's reference against the converged one: its own discretisation error.
+        if let Some(paper_mesh) = reference_run(Reference::PaperMesh, false) {
+            let own = errors_of(paper_mesh, Reference::Converged, false);
+            writeln!(
+                report,
+                "| {} | – | – | – | – | {} | – | – | – | – |",
+                paper_mesh.label,
+                cells(own)
+            )
+            .unwrap();
+        }
         writeln!(report).unwrap();
-        if let Some(short) = ratio_runs.iter().find(|r| r.short_bearing_equation) {
-            if let Some(dynamic) = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic) {
-                let e = errors::global_errors_percent(
-                    &dynamic.result.samples,
-                    &short.result.samples,
-                    window,
-                    Reading::RmsRatio,
-                    Basis::CrankAngle,
-                );
+        if let Some(dynamic) = ratio_runs.iter().find(|r| r.model == ModelChoice::Dynamic) {
+            if reference_run(Reference::PaperMesh, true).is_some() {
+                let paper_mesh = errors_of(dynamic, Reference::PaperMesh, true);
+                let converged = errors_of(dynamic, Reference::Converged, true);
                 writeln!(report, "Table 8 (Dynamic against the FVM solution of the short-bearing equation, L/D = {key}):\n").unwrap();
+                writeln!(report, "{TABLE_HEAD}").unwrap();
                 writeln!(
                     report,
-                    "| model | εx | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |"
-                )
-                .unwrap();
-                writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
-                writeln!(
-                    report,
-                    "| dynamic | {} | {} |\n",
-                    cells(e),
+                    "| dynamic | {} | {} | {} |\n",
+                    cells(paper_mesh),
+                    cells(converged),
                     cells(Some(paper::SHORT_BEARING_ERROR_PERCENT))
                 )
                 .unwrap();
@@ -317,6 +411,23 @@ fn write_outputs(
     Ok(out.join("REPORT.md"))
 }
 
+/// The head of the global-error tables: ours against each reference, and the paper's.
+const TABLE_HEAD: &str = "| model | εx vs paper mesh | εy | Fx | Fy | εx vs converged | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+
+const EQ_26_TEXT: &str =
+    "Each model is compared with two Finite references: `paper_mesh`, the paper's \
+own set-up (30 × 30 uniform cells fixed in the bearing frame), the faithful reproduction of \
+Tables 3–8; and `converged`, the adaptive mesh at accuracy 1e-3, the solution the paper's \
+reference approximates. The row `finite (paper mesh)` is the paper's reference against the \
+converged one: the reference's own discretisation error, which the paper does not report.\n\n\
+Eq. 26 as printed can be read two ways: the square root over each whole sum (the ratio of RMS \
+values) or over each term (Σ|Δ| / Σ|ref|). The paper sums over NP points in time; with a free \
+crank that slows differently in each model, comparing at the same instants and at the same \
+crank angles also differ. The tables below show the ratio of RMS values at the same instants \
+(uniform in time over the reference's 5th revolution): it is the paper's stated basis and the \
+usual relative RMS error. `global_errors.csv` lists all four combinations (columns `reading` = \
+rms_ratio | abs_sum, `basis` = time | crank_angle).\n";
+
 fn cells(values: Option<[f64; 4]>) -> String {
     match values {
         Some(v) => format!("{:.1} | {:.1} | {:.1} | {:.1}", v[0], v[1], v[2], v[3]),
@@ -342,8 +453,10 @@ fn settings_text(options: &StudyOptions, window: (f64, f64)) -> String {
         "Settings: paper's mechanism (Table 1) and bearing (Table 2); free crank from 250 rad/s at \
 top dead centre, gravity along +X; {} revolutions, compared over crank angle [{:.2}, {:.2}] rad \
 (the 5th revolution) at {} samples per revolution; coupling `{}`; mechanism rtol {:e}; Dynamic \
-quadrature {:?}; Finite mesh {}×{} cells, cavitation {:?}. Reference for Eq. 26: our Finite \
-model (FVM with p ≥ 0 complementarity).\n\nMachine: {} ({} cores available to the process).\n",
+quadrature {:?}; Finite cavitation {:?}. References for Eq. 26: our Finite model (FVM with \
+p ≥ 0 complementarity) on the paper's mesh (30 × 30 cells fixed in the bearing) and on the \
+adaptive mesh at accuracy 1e-3 (converged).\n\nMachine: {} ({} cores available to the \
+process).\n",
         case.revolutions,
         window.0,
         window.1,
@@ -351,8 +464,6 @@ model (FVM with p ≥ 0 complementarity).\n\nMachine: {} ({} cores available to 
         coupling_name(&case.coupling),
         case.integrator_rtol,
         case.quadrature,
-        case.finite.n_theta,
-        case.finite.n_z,
         case.finite.cavitation,
         machine,
         std::thread::available_parallelism().map_or(1, |n| n.get()),
