@@ -24,6 +24,10 @@ impl CoSimModel for JournalBearing {
             L => p.length_m,
             C => p.clearance_m,
             MU => p.viscosity_pa_s,
+            ACCURACY => p.accuracy,
+            SUPPLY_PRESSURE => p.supply_pressure_pa,
+            GROOVE_ANGLE => p.groove_angle_rad,
+            GROOVE_WIDTH => p.groove_width_rad,
             E_X => self.e_m[0],
             E_Y => self.e_m[1],
             V_X => self.v_m_s[0],
@@ -55,6 +59,8 @@ impl CoSimModel for JournalBearing {
                     THETA_2 => output.theta_2_rad,
                     FRICTION_TORQUE => output.friction_torque_n_m,
                     POWER_LOSS => output.power_loss_w,
+                    SIDE_FLOW => output.side_flow_m3_s,
+                    SUPPLY_FLOW => output.supply_flow_m3_s,
                     _ => return Err(format!("no real variable has value reference {vr}")),
                 }
             }
@@ -69,6 +75,10 @@ impl CoSimModel for JournalBearing {
             L => &mut p.length_m,
             C => &mut p.clearance_m,
             MU => &mut p.viscosity_pa_s,
+            ACCURACY => &mut p.accuracy,
+            SUPPLY_PRESSURE => &mut p.supply_pressure_pa,
+            GROOVE_ANGLE => &mut p.groove_angle_rad,
+            GROOVE_WIDTH => &mut p.groove_width_rad,
             E_X => &mut self.e_m[0],
             E_Y => &mut self.e_m[1],
             V_X => &mut self.v_m_s[0],
@@ -95,6 +105,9 @@ impl CoSimModel for JournalBearing {
             N_THETA => p.n_theta,
             N_Z => p.n_z,
             CAVITATION => p.cavitation,
+            MESH => p.mesh,
+            SUPPLY => p.supply,
+            GROOVE_COUNT => p.groove_count,
             _ => return Err(format!("no integer variable has value reference {vr}")),
         })
     }
@@ -108,6 +121,9 @@ impl CoSimModel for JournalBearing {
             N_THETA => &mut p.n_theta,
             N_Z => &mut p.n_z,
             CAVITATION => &mut p.cavitation,
+            MESH => &mut p.mesh,
+            SUPPLY => &mut p.supply,
+            GROOVE_COUNT => &mut p.groove_count,
             _ => return Err(format!("integer value reference {vr} cannot be set")),
         };
         *slot = value;
@@ -145,7 +161,7 @@ impl CoSimModel for JournalBearing {
         }
     }
 
-    /// dF = -K de - C dv + (dF/domega) domega; d eps = e·de / (|e| c); d h_min = -c d eps.
+    /// Every output/input pair: exact or a central difference quotient (derivatives.rs).
     fn directional_derivative(
         &mut self,
         unknowns: &[ValueRef],
@@ -153,52 +169,8 @@ impl CoSimModel for JournalBearing {
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), String> {
-        let (_, coefficients) = self.linearized().map_err(Failure::message)?;
-        let clearance_m = self.parameters.clearance_m;
-        let mut de = [0.0; 2];
-        let mut dv = [0.0; 2];
-        let mut domega = 0.0;
-        for (&vr, &d) in knowns.iter().zip(seed) {
-            match vr {
-                E_X => de[0] += d,
-                E_Y => de[1] += d,
-                V_X => dv[0] += d,
-                V_Y => dv[1] += d,
-                _ => domega += d,
-            }
-        }
-        let (k, c, w) = (
-            coefficients.stiffness_n_m,
-            coefficients.damping_n_s_m,
-            coefficients.force_per_omega_n_s,
-        );
-        let df = |i: usize| {
-            -(k[(i, 0)] * de[0] + k[(i, 1)] * de[1]) - (c[(i, 0)] * dv[0] + c[(i, 1)] * dv[1])
-                + w[i] * domega
-        };
-        let e_norm = self.e_m[0].hypot(self.e_m[1]);
-        let deps = || {
-            if e_norm > 0.0 {
-                Ok((self.e_m[0] * de[0] + self.e_m[1] * de[1]) / (e_norm * clearance_m))
-            } else {
-                Err("eps = |e|/c is not differentiable at e = 0".to_string())
-            }
-        };
-        for (slot, &vr) in out.iter_mut().zip(unknowns) {
-            *slot = match vr {
-                F_X => df(0),
-                F_Y => df(1),
-                EPS => deps()?,
-                H_MIN => -clearance_m * deps()?,
-                _ => {
-                    let name = super::variable(vr).name;
-                    return Err(format!(
-                        "the derivative of {name} is not available (only F_x, F_y, eps, h_min)"
-                    ));
-                }
-            };
-        }
-        Ok(())
+        let dx = super::derivatives::input_change(knowns, seed)?;
+        self.directional(unknowns, &dx, out)
     }
 }
 
