@@ -15,6 +15,10 @@ pub mod fmus;
 pub mod mechanism;
 pub mod physics;
 
+// The exported fmi2Instantiate serves the FMUs of this registry (the only place that joins the
+// generic layer and the concrete FMUs).
+export_fmi2!(fmus::REGISTRY);
+
 /// The project's documentation (the files in docs/), rendered with the API.
 pub mod docs {
     #[doc = include_str!("../docs/theory.md")]

@@ -1,7 +1,8 @@
 //! Project tasks: `cargo xtask <task>`.
 //!
-//! * `fmu`      build the release cdylib and package every FMU into `fmu-build/<id>.fmu`, and
-//!   the coupled system with them into `fmu-build/SliderCrankBearing.ssp` (from `ssp/`)
+//! * `fmu`      build the cdylib for glibc >= 2.17 (cargo-zigbuild, see `zig.rs`), package
+//!   every FMU into `fmu-build/<id>.fmu`, and the coupled system with them into
+//!   `fmu-build/SliderCrankBearing.ssp` (from `ssp/`)
 //! * `xml`      regenerate `modelDescription/<id>.xml` from the variable tables
 //! * `validate` run `fmpy validate` (pinned, in a project-local `.venv`) on every `.fmu`
 //! * `cross-check` `fmu`, then an FMI Cross-Check vendor tree in `fmu-build/cross-check` with
@@ -24,9 +25,11 @@ mod cross_check;
 mod fmu;
 mod harness;
 mod memcheck;
+mod old_root;
 mod ssp;
 mod system;
 mod validate;
+mod zig;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -2,7 +2,7 @@
 
 use super::variables::*;
 use super::{Evaluation, Failure, JournalBearing};
-use crate::fmi2::{Access, CoSimModel, ModelInfo, StepError, ValueRef};
+use crate::fmi2::{Access, CoSimModel, Experiment, ModelInfo, StepError, ValueRef};
 use crate::physics::Film;
 
 impl CoSimModel for JournalBearing {
@@ -132,7 +132,7 @@ impl CoSimModel for JournalBearing {
     }
 
     /// Builds the film model, which validates every parameter.
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self, _: &Experiment) -> Result<(), String> {
         self.film().map(|_| ()).map_err(Failure::message)
     }
 
@@ -142,7 +142,7 @@ impl CoSimModel for JournalBearing {
         let Some(film) = &self.film else {
             return Ok(());
         };
-        let spec = self.parameters.spec()?;
+        let spec = self.parameters.spec().map_err(|e| e.to_string())?;
         let fresh = Film::new(self.parameters.geometry(), &spec).map_err(|e| e.to_string())?;
         if film.same_model(&fresh) {
             Ok(())
@@ -157,7 +157,7 @@ impl CoSimModel for JournalBearing {
         match self.output() {
             Ok(_) => Ok(()),
             Err(Failure::Film(message)) => Err(StepError::Discard(message)),
-            Err(Failure::Parameter(message)) => Err(StepError::Error(message)),
+            Err(Failure::Parameter(error)) => Err(StepError::Error(error.to_string())),
         }
     }
 
