@@ -135,8 +135,14 @@ fn compared_signals(
             ours.iter().map(signals).collect()
         }
         Basis::Time => {
-            // Uniform instants over the reference's window, as many as it has samples.
-            let (t0, t1) = (reference[0].t_s, reference[reference.len() - 1].t_s);
+            // Uniform instants over the reference's window, as many as it has samples. A
+            // faster crank ends its run (at the last crank angle) sooner: compare over the
+            // part of the window both runs cover.
+            let t0 = reference[0].t_s;
+            let t1 = reference[reference.len() - 1].t_s.min(model.last()?.t_s);
+            if t1 <= t0 {
+                return None;
+            }
             let n = reference.len();
             let instant = |i: usize| t0 + (t1 - t0) * i as f64 / (n - 1).max(1) as f64;
             let mut pairs = Vec::with_capacity(n);
