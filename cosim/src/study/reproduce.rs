@@ -225,7 +225,7 @@ fn write_outputs(
     fidelity_rows: &[FidelityRow],
     window: (f64, f64),
 ) -> Result<PathBuf, MasterError> {
-    let mut errors_csv = String::from("ld,model,reference,reading,basis,eps_x,eps_y,F_x,F_y\n");
+    let mut errors_csv = String::from("ld,model,reference,reference_equation,reading,basis,eps_x,eps_y,F_x,F_y\n");
     let mut timings_csv = String::from("ld,model,coupling,wall_s,steps,force_evaluations\n");
     let mut report = String::new();
     writeln!(
@@ -266,9 +266,11 @@ fn write_outputs(
                     ) {
                         writeln!(
                             errors_csv,
-                            "{ld},{},{},{},{},{:.3},{:.3},{:.3},{:.3}",
+                            "{ld},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3}",
                             run.label,
                             reference.name(),
+                            // Table 8's references solve the short-bearing equation.
+                            if short { "short_bearing" } else { "reynolds" },
                             reading.name(),
                             basis.name(),
                             e[0],
@@ -426,7 +428,8 @@ crank that slows differently in each model, comparing at the same instants and a
 crank angles also differ. The tables below show the ratio of RMS values at the same instants \
 (uniform in time over the reference's 5th revolution): it is the paper's stated basis and the \
 usual relative RMS error. `global_errors.csv` lists all four combinations (columns `reading` = \
-rms_ratio | abs_sum, `basis` = time | crank_angle).\n";
+rms_ratio | abs_sum, `basis` = time | crank_angle; `reference_equation` = short_bearing for \
+Table 8's references, which solve the short-bearing equation by the same FVM).\n";
 
 fn cells(values: Option<[f64; 4]>) -> String {
     match values {
