@@ -8,7 +8,7 @@
 //!           master asks for it every step.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lubejoint::fmi2::{Access, CoSimModel};
+use lubejoint::fmi2::{Access, CoSimModel, Experiment};
 use lubejoint::fmus::journal_bearing::variables::*;
 use lubejoint::fmus::JournalBearing;
 use std::hint::black_box;
@@ -21,7 +21,7 @@ const OUTPUTS: [u32; 17] = [
 fn bearing(model: i32) -> JournalBearing {
     let mut bearing = JournalBearing::default();
     bearing.set_integer(MODEL, model).unwrap();
-    bearing.exit_initialization().unwrap();
+    bearing.exit_initialization(&Experiment::default()).unwrap();
     bearing
 }
 

@@ -19,8 +19,9 @@ pub enum StepError {
     Error(String),
 }
 
-/// What fmi2SetupExperiment set, handed to the model when initialization ends.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// What fmi2SetupExperiment set, handed to the model when initialization ends (the default:
+/// no fmi2SetupExperiment call, start at 0 with no stop time or tolerance).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Experiment {
     /// Where the first step starts (startTime; 0 when fmi2SetupExperiment was not called).
     pub start_time_s: f64,
