@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::master::{self, CoSimulationSetup, Coupling, Parameter};
 use lubejoint::mechanism::{CrankDrive, GravityDirection, Parameters};
-use lubejoint::physics::{Cavitation, FilmSpec, FiniteMesh, FiniteOptions, Quadrature};
+use lubejoint::physics::{Cavitation, FilmSpec, FiniteMesh, FiniteOptions, Quadrature, Supply};
 
 /// Which film model, as the CLI and the FMU's `model` enumeration name them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -121,7 +121,7 @@ impl Case {
         let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
         let integer = |name: &str, value: i32| (name.to_string(), Parameter::Integer(value));
         let item = |name: &str, item: &str| (name.to_string(), Parameter::Enumeration(item.into()));
-        let bearing = vec![
+        let mut bearing = vec![
             real("D", geometry.diameter_m),
             real("L", geometry.length_m),
             real("c", geometry.clearance_m),
@@ -135,6 +135,26 @@ impl Case {
             item("mesh", mesh),
             real("accuracy", self.finite.accuracy),
         ];
+        // The oil supply, so that a co-simulated case sees the film a monolithic one does.
+        match self.finite.supply {
+            Supply::None => bearing.push(item("supply", "none")),
+            Supply::MaxFilmLine { pressure_pa } => {
+                bearing.push(item("supply", "max_film_line"));
+                bearing.push(real("supply_pressure", pressure_pa));
+            }
+            Supply::AxialGrooves {
+                pressure_pa,
+                count,
+                angle_rad,
+                width_rad,
+            } => bearing.extend([
+                item("supply", "axial_grooves"),
+                real("supply_pressure", pressure_pa),
+                integer("groove_count", count as i32),
+                real("groove_angle", angle_rad),
+                real("groove_width", width_rad),
+            ]),
+        }
         let m = &self.mechanism;
         let (drive, speed) = match m.drive {
             CrankDrive::Free {
