@@ -56,10 +56,13 @@ mod monolithic {
             sampling: Sampling::CrankAngle {
                 points_per_revolution: case.points_per_revolution,
             },
-            tolerances: Tolerances {
-                rtol: case.integrator_rtol,
-                ..Tolerances::default()
-            },
+            // The SliderCrank FMU's tolerances, so that the monolithic reference integrates
+            // the same equations to the same accuracy as the co-simulated mechanism.
+            tolerances: Tolerances::for_joint(
+                case.integrator_rtol,
+                geometry.clearance_m,
+                case.mechanism.drive.initial_speed_rad_s(),
+            ),
         };
         let series = simulate(&mut film, &case.mechanism, &options).map_err(|e| invalid(&e))?;
         progress(case.end_time_s());
