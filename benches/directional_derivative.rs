@@ -14,8 +14,23 @@ use lubejoint::fmus::JournalBearing;
 use std::hint::black_box;
 
 const OUTPUTS: [u32; 17] = [
-    F_X, F_Y, EPS, H_MIN, P_MAX, THETA_1, THETA_2, K_XX, K_XY, K_YX, K_YY, C_XX, C_XY, C_YX,
-    C_YY, FRICTION_TORQUE, POWER_LOSS,
+    F_X,
+    F_Y,
+    EPS,
+    H_MIN,
+    P_MAX,
+    THETA_1,
+    THETA_2,
+    K_XX,
+    K_XY,
+    K_YX,
+    K_YY,
+    C_XX,
+    C_XY,
+    C_YX,
+    C_YY,
+    FRICTION_TORQUE,
+    POWER_LOSS,
 ];
 
 fn bearing(model: i32) -> JournalBearing {

@@ -225,7 +225,8 @@ fn write_outputs(
     fidelity_rows: &[FidelityRow],
     window: (f64, f64),
 ) -> Result<PathBuf, MasterError> {
-    let mut errors_csv = String::from("ld,model,reference,reference_equation,reading,basis,eps_x,eps_y,F_x,F_y\n");
+    let mut errors_csv =
+        String::from("ld,model,reference,reference_equation,reading,basis,eps_x,eps_y,F_x,F_y\n");
     let mut timings_csv = String::from("ld,model,coupling,wall_s,steps,force_evaluations\n");
     let mut report = String::new();
     writeln!(

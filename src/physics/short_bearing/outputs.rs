@@ -106,11 +106,7 @@ pub(crate) fn assemble(
 /// G = 6μc (a cos ψ + b sin ψ), so Q = (R L c/2) ∫ −(a cos ψ + b sin ψ) dψ over the zone
 /// (0 for the full Sommerfeld film, whose negative pressures draw in what the rest expels).
 fn side_flow(geometry: &BearingGeometry, frame: &Frame<f64>, zone: &Zone) -> f64 {
-    let (r, l, c) = (
-        geometry.radius_m(),
-        geometry.length_m,
-        geometry.clearance_m,
-    );
+    let (r, l, c) = (geometry.radius_m(), geometry.length_m, geometry.clearance_m);
     let ((c1, s1), (c2, s2)) = (zone.start, zone.end);
     0.5 * r * l * c * (frame.b * (c2 - c1) - frame.a * (s2 - s1))
 }
