@@ -92,9 +92,18 @@ mod tests {
     #[test]
     fn finds_the_debian_archive_in_apt_sources() {
         let deb822 = "Types: deb\nURIs: http://mirror.example/debian-security\n\nTypes: deb\nURIs: http://mirror.example/debian\nSuites: bookworm\n";
-        assert_eq!(mirror_in(deb822).as_deref(), Some("http://mirror.example/debian"));
+        assert_eq!(
+            mirror_in(deb822).as_deref(),
+            Some("http://mirror.example/debian")
+        );
         let one_line = "# comment\ndeb [arch=amd64] http://mirror.example/debian/ bookworm main\n";
-        assert_eq!(mirror_in(one_line).as_deref(), Some("http://mirror.example/debian/"));
-        assert_eq!(mirror_in("deb https://apt.example/repo stable main\n"), None);
+        assert_eq!(
+            mirror_in(one_line).as_deref(),
+            Some("http://mirror.example/debian/")
+        );
+        assert_eq!(
+            mirror_in("deb https://apt.example/repo stable main\n"),
+            None
+        );
     }
 }
