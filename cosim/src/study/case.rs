@@ -112,12 +112,6 @@ impl Case {
             FiniteMesh::Uniform => "uniform",
             FiniteMesh::Paper => "paper",
         };
-        let model = match self.model {
-            ModelChoice::Sommerfeld => "sommerfeld",
-            ModelChoice::Gumbel => "gumbel",
-            ModelChoice::Dynamic => "dynamic",
-            ModelChoice::Finite => "finite",
-        };
         let real = |name: &str, value: f64| (name.to_string(), Parameter::Real(value));
         let integer = |name: &str, value: i32| (name.to_string(), Parameter::Integer(value));
         let item = |name: &str, item: &str| (name.to_string(), Parameter::Enumeration(item.into()));
@@ -126,7 +120,7 @@ impl Case {
             real("L", geometry.length_m),
             real("c", geometry.clearance_m),
             real("mu", geometry.viscosity_pa_s),
-            item("model", model),
+            item("model", self.model.name()),
             item("quadrature", quadrature),
             integer("quadrature_points", points),
             integer("n_theta", self.finite.n_theta as i32),

@@ -256,6 +256,7 @@ fn write_outputs(
         // Every reading and basis into the CSV, the main one into the report.
         let mut errors_of = |run: &Run, reference: Reference, short: bool| -> Option<[f64; 4]> {
             let reference_run = reference_run(reference, short)?;
+            let mut main = None;
             for reading in Reading::ALL {
                 for basis in Basis::ALL {
                     if let Some(e) = errors::global_errors_percent(
@@ -280,16 +281,13 @@ fn write_outputs(
                             e[3]
                         )
                         .unwrap();
+                        if (reading, basis) == (MAIN_READING, MAIN_BASIS) {
+                            main = Some(e);
+                        }
                     }
                 }
             }
-            errors::global_errors_percent(
-                &run.result.samples,
-                &reference_run.result.samples,
-                window,
-                MAIN_READING,
-                MAIN_BASIS,
-            )
+            main
         };
         writeln!(report, "### L/D = {key}\n").unwrap();
         writeln!(report, "{TABLE_HEAD}").unwrap();
