@@ -41,6 +41,7 @@ impl StiffLaw {
             power_loss_w: 0.0,
             side_flow_m3_s: 0.0,
             supply_flow_m3_s: 0.0,
+            ..FilmOutput::default()
         };
         let coefficients = FilmCoefficients {
             stiffness_n_m: stiffness,

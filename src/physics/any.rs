@@ -71,4 +71,15 @@ impl FilmModel for Film {
     ) -> Result<(FilmOutput, FilmCoefficients), FilmError> {
         self.inner().evaluate_linearized(kinematics)
     }
+
+    fn has_film_state(&self) -> bool {
+        match self {
+            Film::Finite(m) => m.has_film_state(),
+            _ => false,
+        }
+    }
+
+    fn advance(&mut self, kinematics: &Kinematics, step_s: f64) -> Result<(), FilmError> {
+        self.inner().advance(kinematics, step_s)
+    }
 }

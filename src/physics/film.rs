@@ -104,7 +104,7 @@ impl Kinematics {
 
 /// What a film model returns for one evaluation. Angles are θ in the bearing frame,
 /// counter-clockwise from +X, wrapped to [0, 2π).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct FilmOutput {
     /// Force of the film on the journal [N].
     pub force_n: Vector2<f64>,
@@ -132,6 +132,16 @@ pub struct FilmOutput {
     /// Flow entering the film through the oil supply [m³/s] (0 without a supply).
     #[serde(default)]
     pub supply_flow_m3_s: f64,
+    /// Oil volume in the clearance [m³]. Finite `MassConserving`: Σ θ ∫h dA over the cells,
+    /// the film content itself. Finite `Reynolds` and `Clip` do not track what is in the
+    /// cavity: their cells with p > 0 (and supplied cells) count full, the cavitated ones
+    /// (p = 0) empty. The short-bearing models assume a full clearance: 2πRLc.
+    pub film_volume_m3: f64,
+    /// Fraction of the bearing surface that is cavitated [-]. Finite `MassConserving`: the
+    /// area of the cells with film fraction θ < 1; `Reynolds` and `Clip`: of the cells with
+    /// p = 0. Short-bearing models, where their pressure is zero: 0 (Sommerfeld), 0.5
+    /// (Gümbel and Dynamic, whose positive zone is half the circle).
+    pub cavitated_area_fraction: f64,
 }
 
 /// Linearisation of the force about the evaluated point, at fixed omega
@@ -159,6 +169,9 @@ pub enum FilmError {
     NonFiniteInput { name: &'static str, value: f64 },
     #[error("film collapse: eccentricity ratio eps = {eps} >= 1 (journal touches the bearing)")]
     FilmCollapse { eps: f64 },
+    /// A saved model state (the mass-conserving film content) that cannot be the model's.
+    #[error("invalid film state: {reason}")]
+    InvalidState { reason: String },
     #[error("{solver} did not converge: residual {residual:e} after {iterations} iterations")]
     NotConverged {
         solver: &'static str,
@@ -184,4 +197,17 @@ pub trait FilmModel {
         &mut self,
         kinematics: &Kinematics,
     ) -> Result<(FilmOutput, FilmCoefficients), FilmError>;
+
+    /// Whether the model carries a film state in time (the mass-conserving Finite model):
+    /// then `evaluate` answers for the current content and `advance` moves it.
+    fn has_film_state(&self) -> bool {
+        false
+    }
+
+    /// Moves the film content from t to t + `step_s` with the inputs at t (e extrapolated by
+    /// v over the step, v and omega held). A no-op for models without a film state.
+    fn advance(&mut self, kinematics: &Kinematics, step_s: f64) -> Result<(), FilmError> {
+        let _ = (kinematics, step_s);
+        Ok(())
+    }
 }

@@ -18,6 +18,10 @@ pub enum Cavitation {
     Reynolds,
     /// Solve the linear problem, then zero the negative pressures (2-D half-Sommerfeld).
     Clip,
+    /// Jakobsson–Floberg–Olsson mass conservation (Elrod–Adams, complementarity form): each
+    /// cell has p ≥ 0 and a film fraction 0 ≤ θ ≤ 1 with p (1 − θ) = 0, and the film content
+    /// is a state that `FilmModel::advance` carries from one time to the next.
+    MassConserving,
 }
 
 /// How the Finite model lays out its cells.
@@ -64,6 +68,12 @@ pub struct FiniteOptions {
     /// Where oil is supplied (default: nowhere, the periodic film).
     #[serde(default)]
     pub supply: Supply,
+    /// Gauge pressure above the cavitation pressure at both ends z = ±L/2 [Pa] (default 0;
+    /// about 1e5 for ends open to the atmosphere), for every cavitation option.
+    pub ambient_pressure_pa: f64,
+    /// `MassConserving` only: the film fraction θ of every cell at the start, in [0, 1]
+    /// (default 1, a full film).
+    pub initial_fill: f64,
 }
 
 /// Oil supply of the Finite model: where the film is held at the supply pressure. The
@@ -128,6 +138,8 @@ impl Default for FiniteOptions {
             mesh: FiniteMesh::Adaptive,
             accuracy: default_accuracy(),
             supply: Supply::None,
+            ambient_pressure_pa: 0.0,
+            initial_fill: 1.0,
         }
     }
 }

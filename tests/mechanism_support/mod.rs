@@ -19,6 +19,7 @@ fn output(force_n: Vector2<f64>, eps: f64, geometry: &BearingGeometry) -> FilmOu
         power_loss_w: 0.0,
         side_flow_m3_s: 0.0,
         supply_flow_m3_s: 0.0,
+        ..FilmOutput::default()
     }
 }
 

@@ -106,6 +106,7 @@ impl Case {
         let cavitation = match self.finite.cavitation {
             Cavitation::Reynolds => "reynolds",
             Cavitation::Clip => "clip",
+            Cavitation::MassConserving => "mass_conserving",
         };
         let mesh = match self.finite.mesh {
             FiniteMesh::Adaptive => "adaptive",

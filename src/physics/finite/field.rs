@@ -165,9 +165,46 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
         theta_2_rad,
         friction_torque_n_m,
         power_loss_w,
-        // Filled by the caller (flows.rs).
+        // Filled by the caller (flows.rs, `film_measures`).
         side_flow_m3_s: 0.0,
         supply_flow_m3_s: 0.0,
+        film_volume_m3: 0.0,
+        cavitated_area_fraction: 0.0,
+    }
+}
+
+/// How much oil the clearance holds and how much of it is cavitated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct FilmMeasures {
+    pub volume_m3: f64,
+    pub cavitated_area_fraction: f64,
+}
+
+/// The oil volume R Σ θ ∫h dψ dz and the cavitated area fraction, with each cell's film
+/// fraction from `fill(cell)` (θ < 1 counts as cavitated); h at the evaluated state.
+pub(super) fn film_measures(state: &State, fill: impl Fn(usize) -> f64) -> FilmMeasures {
+    let mesh = state.mesh;
+    let axial = state.axial;
+    let m = axial.m;
+    let (c, e_r) = (state.geometry.clearance_m, state.e.norm());
+    let (mut volume, mut cavitated) = (0.0, 0.0);
+    for k in 0..mesh.n {
+        let width = mesh.face[k + 1] - mesh.face[k];
+        // ∫ h dψ over the cell, h = c + e_r cos ψ in the line-of-centres frame.
+        let h_integral = c * width + e_r * (mesh.sin_face[k + 1] - mesh.sin_face[k]);
+        for (j, w) in axial.weight.iter().enumerate() {
+            let theta = fill(cell(k, j, m));
+            volume += w * theta * h_integral;
+            if theta < 1.0 {
+                cavitated += w * width;
+            }
+        }
+    }
+    let weights: f64 = axial.weight.iter().sum();
+    // Folded half → whole length: Σ_j 2 w_j dz = L.
+    FilmMeasures {
+        volume_m3: 2.0 * axial.dz * state.geometry.radius_m() * volume,
+        cavitated_area_fraction: cavitated / (TAU * weights),
     }
 }
 

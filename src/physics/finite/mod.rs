@@ -16,6 +16,7 @@
 
 mod assemble;
 mod complementarity;
+mod content;
 #[cfg(test)]
 mod envelope;
 mod field;
@@ -35,6 +36,7 @@ use super::{
 };
 use assemble::{Columns, Direction, Frame};
 use complementarity::Workspace;
+use content::FilmContent;
 use field::Direction2;
 use layout::Layout;
 use mesh::{AxialMesh, ThetaMesh};
@@ -64,6 +66,9 @@ pub struct Finite {
     /// Whether the stored cavitated set is a warm start (false before the first success,
     /// after a failure or a reset).
     warm: bool,
+    /// `MassConserving`: the film content (None: `initial_fill` everywhere, taken at the
+    /// first kinematics the model sees).
+    content: Option<FilmContent>,
     /// Meshes, warm start and buffers, boxed so that a `Film` stays small.
     inner: Box<Inner>,
 }
@@ -96,12 +101,31 @@ struct FiniteState {
     pressure_pa: Vec<f64>,
     cavitated: Vec<bool>,
     last: Option<Direction2>,
+    /// `MassConserving` only; checked on restore (a damaged content is refused).
+    film: Option<FilmContent>,
 }
 
 impl TryFrom<FiniteState> for Finite {
     type Error = FilmError;
     fn try_from(state: FiniteState) -> Result<Self, FilmError> {
         let mut model = Finite::new(state.geometry, state.options)?;
+        if let Some(film) = &state.film {
+            if !model.has_film_state() {
+                return Err(FilmError::InvalidState {
+                    reason: "a film content for a model without one (cavitation is not \
+                             mass_conserving)"
+                        .to_string(),
+                });
+            }
+            let layout = model.inner.layout;
+            film.check(
+                layout.n_theta,
+                layout.n_z.div_ceil(2),
+                model.geometry.clearance_m,
+            )?;
+        }
+        model.content = state.film;
+        // A bad warm start is only a slower first solve: it is dropped, not refused.
         if state.pressure_pa.len() == model.inner.pressure.len()
             && state.cavitated.len() == model.inner.cavitated.len()
             && state.pressure_pa.iter().all(|p| p.is_finite())
@@ -123,6 +147,7 @@ impl From<Finite> for FiniteState {
             pressure_pa: model.inner.pressure,
             cavitated: model.inner.cavitated,
             last: model.last,
+            film: model.content,
         }
     }
 }
@@ -137,7 +162,8 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> FilmError {
 
 impl FiniteOptions {
     /// Rejects fewer than 4 cells in either direction, a mesh too large to store, a
-    /// non-finite or non-positive tolerance, or a grading outside [0, 1).
+    /// non-finite or non-positive tolerance, a grading outside [0, 1), a negative or
+    /// non-finite ambient pressure, or an initial fill outside [0, 1].
     pub fn validate(&self) -> Result<(), FilmError> {
         validate_supply(&self.supply)?;
         if self.n_theta < 4 {
@@ -187,6 +213,20 @@ impl FiniteOptions {
         }
         if !(MIN_ACCURACY..=MAX_ACCURACY).contains(&self.accuracy) {
             return Err(invalid("accuracy", self.accuracy, "must be in [1e-4, 0.1]"));
+        }
+        if !(self.ambient_pressure_pa.is_finite() && self.ambient_pressure_pa >= 0.0) {
+            return Err(invalid(
+                "ambient_pressure",
+                self.ambient_pressure_pa,
+                "must be finite and >= 0 (gauge)",
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.initial_fill) {
+            return Err(invalid(
+                "initial_fill",
+                self.initial_fill,
+                "must be in [0, 1]",
+            ));
         }
         Ok(())
     }
@@ -250,6 +290,7 @@ impl Finite {
             last: None,
             last_solves: 0,
             warm: false,
+            content: None,
             inner: Box::new(Inner {
                 layout,
                 theta,
@@ -292,6 +333,13 @@ impl Finite {
     /// Forgets the warm start: the next Reynolds solve starts from the short-bearing guess.
     pub fn reset_warm_start(&mut self) {
         self.warm = false;
+    }
+
+    /// `MassConserving`: puts the film back to `initial_fill` in every cell (what an FMU
+    /// reset does); also forgets the warm start.
+    pub fn reset_film(&mut self) {
+        self.content = None;
+        self.reset_warm_start();
     }
 
     /// Largest relative violation of the complementarity conditions by the last solution
@@ -343,6 +391,9 @@ impl Finite {
         kinematics: &Kinematics,
     ) -> Result<(Direction2, Frame, FilmOutput), FilmError> {
         let (dir, frame) = self.frame_of(kinematics)?;
+        if self.has_film_state() {
+            return Err(not_implemented());
+        }
         let layout = self.inner.layout;
         if layout.fixed_in_bearing {
             // ψ = θ − φ − π: the faces θ = 2πk/n seen from the current line of centres.
@@ -387,7 +438,7 @@ impl Finite {
                 &mut self.inner.pressure,
             )
             .map(|solves| self.last_solves = solves),
-            Cavitation::Clip => {
+            Cavitation::Clip | Cavitation::MassConserving => {
                 self.inner.cavitated.fill(false);
                 complementarity::solve_free(
                     &mut self.inner.ws,
@@ -434,6 +485,14 @@ impl Finite {
         );
         output.side_flow_m3_s = flows.side_m3_s;
         output.supply_flow_m3_s = flows.supply_m3_s;
+        // Reynolds and Clip keep no cavity content: a cell with p > 0 (or supplied) is full,
+        // one with p = 0 empty.
+        let (pressure, supply) = (&self.inner.pressure, &self.inner.supply);
+        let measures = field::film_measures(&state, |c| {
+            f64::from(u8::from(pressure[c] > 0.0 || supply.is_prescribed(c / m)))
+        });
+        output.film_volume_m3 = measures.volume_m3;
+        output.cavitated_area_fraction = measures.cavitated_area_fraction;
         check_finite(&output)?;
         Ok((dir, frame, output))
     }
@@ -598,7 +657,7 @@ impl Finite {
                     &mut p,
                 )?;
             }
-            Cavitation::Clip => {
+            Cavitation::Clip | Cavitation::MassConserving => {
                 cavitated.fill(false);
                 complementarity::solve_free(
                     &mut inner.ws,
@@ -645,6 +704,14 @@ fn finite_coefficients(coefficients: FilmCoefficients) -> Result<FilmCoefficient
     }
 }
 
+fn not_implemented() -> FilmError {
+    FilmError::InvalidParameter {
+        name: "cavitation",
+        value: 2.0,
+        reason: "mass_conserving: not implemented yet",
+    }
+}
+
 fn not_finite() -> FilmError {
     FilmError::NotConverged {
         solver: "finite-volume outputs (non-finite value)",
@@ -678,6 +745,18 @@ impl FilmModel for Finite {
 
     fn evaluate(&mut self, kinematics: &Kinematics) -> Result<FilmOutput, FilmError> {
         self.solve(kinematics).map(|(_, _, output)| output)
+    }
+
+    fn has_film_state(&self) -> bool {
+        self.options.cavitation == Cavitation::MassConserving
+    }
+
+    fn advance(&mut self, kinematics: &Kinematics, step_s: f64) -> Result<(), FilmError> {
+        if !self.has_film_state() {
+            return Ok(());
+        }
+        let _ = (kinematics, step_s);
+        Err(not_implemented())
     }
 
     fn evaluate_linearized(

@@ -222,8 +222,8 @@ impl Separable {
         }
         if self.periodic {
             let (base, d) = (self.base[last], self.axial_factor[last]);
-            for l in 0..m {
-                let mut pivot = base + eigenvalue[l] * d;
+            for (l, lambda) in eigenvalue.iter().enumerate() {
+                let mut pivot = base + lambda * d;
                 for u in 0..last {
                     let c = self.corner[u * m + l];
                     pivot -= c * c / self.inv_pivot[u * m + l];
@@ -698,7 +698,7 @@ mod tests {
                 state = state
                     .wrapping_mul(6364136223846793005)
                     .wrapping_add(1442695040888963407);
-                (state >> 33) % 5 == 0
+                (state >> 33).is_multiple_of(5)
             })
             .collect();
         sets.push(scattered);

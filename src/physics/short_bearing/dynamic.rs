@@ -80,6 +80,11 @@ impl super::ShortBearing for Dynamic {
         &self.geometry
     }
 
+    /// The positive zone is half the circle.
+    fn cavitated_area_fraction(&self) -> f64 {
+        0.5
+    }
+
     fn zone(&self, frame: &Frame<f64>) -> Zone {
         positive_zone(frame)
     }

@@ -56,6 +56,11 @@ impl super::ShortBearing for Gumbel {
         &self.geometry
     }
 
+    /// Only the fixed half ψ ∈ [0, π] carries pressure (the paper's definition).
+    fn cavitated_area_fraction(&self) -> f64 {
+        0.5
+    }
+
     fn zone(&self, frame: &Frame<f64>) -> Zone {
         gumbel_zone(frame)
     }

@@ -44,6 +44,8 @@ use outputs::{assemble, Zone};
 pub(crate) trait ShortBearing: GenericForce {
     fn geometry(&self) -> &BearingGeometry;
     fn zone(&self, frame: &Frame<f64>) -> Zone;
+    /// The fraction of the surface where the model's pressure is zero.
+    fn cavitated_area_fraction(&self) -> f64;
 }
 
 /// Every short-bearing model is a film model through the shared evaluation below.
@@ -73,7 +75,10 @@ fn evaluate<M: ShortBearing>(model: &M, kinematics: &Kinematics) -> Result<FilmO
     let frame = Frame::new(geometry, e, v, kinematics.omega_rad_s);
     let force = model.force(e, v, kinematics.omega_rad_s);
     let zone = model.zone(&frame);
-    checked(assemble(geometry, kinematics, &frame, force, &zone))
+    let fraction = model.cavitated_area_fraction();
+    checked(assemble(
+        geometry, kinematics, &frame, force, &zone, fraction,
+    ))
 }
 
 /// `FilmModel::evaluate_linearized` of every short-bearing model.

@@ -61,6 +61,7 @@ pub(crate) fn assemble(
     frame: &Frame<f64>,
     force: [f64; 2],
     zone: &Zone,
+    cavitated_area_fraction: f64,
 ) -> FilmOutput {
     let c = geometry.clearance_m;
     let (mu, r, l) = (
@@ -98,6 +99,8 @@ pub(crate) fn assemble(
         side_flow_m3_s: side_flow(geometry, frame, zone),
         // The short-bearing models have no supply.
         supply_flow_m3_s: 0.0,
+        film_volume_m3: TAU * r * l * c,
+        cavitated_area_fraction,
     }
 }
 

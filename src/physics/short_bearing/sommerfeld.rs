@@ -62,6 +62,11 @@ impl super::ShortBearing for Sommerfeld {
     }
 
     /// Full film: the zone is the whole circle, reported from the maximum film thickness.
+    /// The full film: no pressure is dropped.
+    fn cavitated_area_fraction(&self) -> f64 {
+        0.0
+    }
+
     fn zone(&self, frame: &Frame<f64>) -> Zone {
         let mut zone = positive_zone(frame);
         zone.start = (1.0, 0.0);
