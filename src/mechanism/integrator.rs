@@ -152,6 +152,13 @@ impl<J: JointForce> OdeSystem<STATES, QUADRATURES> for MechanismOde<'_, J> {
             jac,
         ))
     }
+
+    fn accept(&mut self, y0: &State, h: f64) -> Result<bool, EvalError> {
+        let (_, kinematics) = self.model.prepare(y0)?;
+        self.force
+            .advance_state(&kinematics, h)
+            .map_err(EvalError::Film)
+    }
 }
 
 pub(crate) fn map_error(error: IntegrationError<EvalError, STATES>) -> SimulationError {

@@ -20,9 +20,24 @@ pub trait JointForce {
         &mut self,
         kinematics: &Kinematics,
     ) -> Result<(Vector2<f64>, FilmCoefficients), FilmError>;
+
+    /// A force law with a state of its own (the mass-conserving film) advances it over an
+    /// accepted integrator step of `step_s` from `kinematics` (its start), and says it did;
+    /// the force is a function of the state and the kinematics, fixed within a step.
+    fn advance_state(&mut self, _kinematics: &Kinematics, _step_s: f64) -> Result<bool, FilmError> {
+        Ok(false)
+    }
 }
 
 impl<T: FilmModel> JointForce for T {
+    fn advance_state(&mut self, kinematics: &Kinematics, step_s: f64) -> Result<bool, FilmError> {
+        if !self.has_film_state() {
+            return Ok(false);
+        }
+        FilmModel::advance(self, kinematics, step_s)?;
+        Ok(true)
+    }
+
     fn force(&mut self, kinematics: &Kinematics) -> Result<Vector2<f64>, FilmError> {
         Ok(self.evaluate(kinematics)?.force_n)
     }

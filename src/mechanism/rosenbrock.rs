@@ -67,6 +67,14 @@ pub trait OdeSystem<const N: usize, const M: usize> {
         &mut self,
         y: &SVector<f64, N>,
     ) -> Result<(Rates<N, M>, SMatrix<f64, N, N>), Self::Error>;
+
+    /// Called once per accepted step, from `y0` over `h`, after its end point was evaluated:
+    /// a system with a state of its own outside y (the mass-conserving film, which the rates
+    /// hold fixed within a step) advances it here. Returns whether the rates changed, so that
+    /// the integrator evaluates the end point again.
+    fn accept(&mut self, _y0: &SVector<f64, N>, _h: f64) -> Result<bool, Self::Error> {
+        Ok(false)
+    }
 }
 
 /// Error-control and step-size settings.
@@ -256,7 +264,7 @@ where
             }
             let need_end_point = observer.is_some() || !last;
             if need_end_point {
-                let (f1, jac1) = match system.rates_and_jacobian(&trial.y1) {
+                let (mut f1, mut jac1) = match system.rates_and_jacobian(&trial.y1) {
                     Ok(v) => v,
                     Err(error) => {
                         // The error estimate passed but the end point itself is invalid.
@@ -268,6 +276,16 @@ where
                     }
                 };
                 self.stats.jacobian_evaluations += 1;
+                if self.accept_step(system, t1)? {
+                    (f1, jac1) = system.rates_and_jacobian(&trial.y1).map_err(|source| {
+                        IntegrationError::System {
+                            t: t1,
+                            y: trial.y1,
+                            source,
+                        }
+                    })?;
+                    self.stats.jacobian_evaluations += 1;
+                }
                 let flow = match observer.as_mut() {
                     Some(observe) => observe(&Segment {
                         t0: self.t,
@@ -291,12 +309,28 @@ where
                     return Ok(Flow::Stop);
                 }
             } else {
+                self.accept_step(system, t1)?;
                 self.commit(t1, trial, h_new);
             }
             if last {
                 return Ok(Flow::Continue);
             }
         }
+    }
+
+    /// [`OdeSystem::accept`] for the step from the current point to `t1`.
+    fn accept_step<S: OdeSystem<N, M>>(
+        &self,
+        system: &mut S,
+        t1: f64,
+    ) -> Result<bool, IntegrationError<S::Error, N>> {
+        system
+            .accept(&self.y, t1 - self.t)
+            .map_err(|source| IntegrationError::System {
+                t: self.t,
+                y: self.y,
+                source,
+            })
     }
 
     fn commit(&mut self, t1: f64, trial: Trial<N, M>, h_new: f64) {

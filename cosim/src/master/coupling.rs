@@ -165,6 +165,12 @@ pub(super) struct Coupler<'a> {
     /// outputs at its end fail.
     #[cfg(test)]
     fault: Option<Box<dyn FnMut(f64, f64) -> bool>>,
+    /// For the tests: the inputs last handed to the bearing, and (t, inputs held) at each of
+    /// its fmi2DoStep calls in the linearised coupling.
+    #[cfg(test)]
+    bearing_inputs: [f64; 5],
+    #[cfg(test)]
+    bearing_steps: Vec<(f64, [f64; 5])>,
 }
 
 impl<'a> Coupler<'a> {
@@ -190,6 +196,10 @@ impl<'a> Coupler<'a> {
             },
             #[cfg(test)]
             fault: None,
+            #[cfg(test)]
+            bearing_inputs: [f64::NAN; 5],
+            #[cfg(test)]
+            bearing_steps: Vec::new(),
         })
     }
 
@@ -209,6 +219,10 @@ impl<'a> Coupler<'a> {
     fn bearing_outputs(&mut self, kin: &CrankOutputs) -> Result<BearingOutputs, MasterError> {
         let inputs = [kin.e.x, kin.e.y, kin.v.x, kin.v.y, kin.omega];
         self.bearing.set_reals(&self.wiring.bearing_in, &inputs)?;
+        #[cfg(test)]
+        {
+            self.bearing_inputs = inputs;
+        }
         let mut y = [0.0; 12];
         self.bearing.get_reals(&self.wiring.bearing_out, &mut y)?;
         self.stats.force_evaluations += 1;
@@ -372,11 +386,6 @@ impl<'a> Coupler<'a> {
                      prediction misses the tolerance {error:.3e} times"
                 );
             }
-            if self.bearing.do_step(t, h)? == StepOutcome::Discarded {
-                // fmi2Discard is the standard's request to redo the step: like a rejection.
-                h = self.retry_smaller(&kin, t, h, min_step_s, None)?;
-                continue;
-            }
             self.note_step(h, &film, &next_film);
             t = if end_s - (t + h) < 1e-12 * end_s {
                 end_s
@@ -407,10 +416,22 @@ impl<'a> Coupler<'a> {
         Ok(Some(Vector2::new(d[0], d[1])))
     }
 
-    /// The mechanism's trial step from `t_s` by `h_s` under the linearised force already
-    /// handed to it, and the bearing's outputs at its end.
+    /// The trial step from `t_s` by `h_s`: the mechanism under the linearised force already
+    /// handed to it, then the bearing, and the bearing's outputs at the step's end.
+    ///
+    /// The bearing steps while it still holds the inputs of `t_s`, and gets the inputs of the
+    /// step's end only after its fmi2DoStep: a bearing with a state (the mass-conserving film)
+    /// advances that state over [t, t + h] from the inputs at t, so handing it the end's inputs
+    /// first would advance it from the wrong point. For an algebraic bearing the order makes no
+    /// difference. A rejected trial restores both FMUs (`reject`).
     fn trial(&mut self, t_s: f64, h_s: f64) -> Result<Trial, MasterError> {
         if self.crank.do_step(t_s, h_s)? == StepOutcome::Discarded {
+            return Ok(Trial::Collapsed);
+        }
+        #[cfg(test)]
+        self.bearing_steps.push((t_s, self.bearing_inputs));
+        if self.bearing.do_step(t_s, h_s)? == StepOutcome::Discarded {
+            // fmi2Discard is the standard's request to redo the step smaller.
             return Ok(Trial::Collapsed);
         }
         let next_kin = self.crank_outputs()?;
@@ -482,6 +503,10 @@ impl<'a> Coupler<'a> {
         self.bearing.restore_state()?;
         // The bearing's inputs were moved to the trial point; put them back.
         let inputs = [kin.e.x, kin.e.y, kin.v.x, kin.v.y, kin.omega];
+        #[cfg(test)]
+        {
+            self.bearing_inputs = inputs;
+        }
         self.bearing.set_reals(&self.wiring.bearing_in, &inputs)
     }
 }

@@ -31,6 +31,8 @@ struct Run {
     result: Result<(), MasterError>,
     stats: CouplingStats,
     points: Vec<CommunicationPoint>,
+    /// (t, inputs the bearing held) at each of its fmi2DoStep calls.
+    bearing_steps: Vec<(f64, [f64; 5])>,
 }
 
 /// The paper's dynamic bearing at L/D = 0.5 over a quarter revolution, linearised coupling
@@ -76,6 +78,7 @@ fn coupled(coupling: Coupling, fault: Option<Box<dyn FnMut(f64, f64) -> bool>>) 
     Some(Run {
         result,
         stats: coupler.stats,
+        bearing_steps: coupler.bearing_steps,
         points,
     })
 }
@@ -98,6 +101,38 @@ fn at(points: &[CommunicationPoint], t_s: f64) -> [f64; 3] {
 /// Bearing failures for trial steps longer than 1 µs while 1 ms ≤ t < 2 ms.
 fn fails_long_steps_early(t_s: f64, h_s: f64) -> bool {
     (1e-3..2e-3).contains(&t_s) && h_s > 1e-6
+}
+
+/// A bearing with a state advances it over [t, t + h] from the inputs at t, so every
+/// fmi2DoStep(t, h) of the bearing, accepted or rejected later, must find the inputs of the
+/// communication point at t, not those of the trial's end. Faults are injected so that rejected
+/// trials (whose restore must also put the inputs back) are among them.
+#[test]
+fn the_bearing_steps_from_the_inputs_at_the_start_of_each_step() {
+    let Some(run) = coupled(
+        Coupling::linearized_default(),
+        Some(Box::new(fails_long_steps_early)),
+    ) else {
+        return;
+    };
+    run.result.unwrap();
+    assert!(run.stats.rejected_steps >= 1, "{:?}", run.stats);
+    assert!(run.bearing_steps.len() > run.stats.accepted_steps);
+    for (t_s, held) in &run.bearing_steps {
+        let point = run
+            .points
+            .iter()
+            .find(|p| p.t_s == *t_s)
+            .unwrap_or_else(|| panic!("a bearing step at t = {t_s:e} s, no point there"));
+        let expected = [
+            point.e_m.x,
+            point.e_m.y,
+            point.v_m_s.x,
+            point.v_m_s.y,
+            point.omega_rad_s,
+        ];
+        assert_eq!(held, &expected, "inputs held at the bearing's step from t = {t_s:e} s");
+    }
 }
 
 #[test]
