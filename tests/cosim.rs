@@ -1,20 +1,19 @@
 //! The master end to end through the real FMUs: the linearised co-simulation against the
 //! monolithic run of the same models (one ODE, no FMI), the reference of docs/theory.md section 4.
-//! Needs fmu-build/*.fmu (`cargo xtask test` builds them first).
+//! Needs fmu-build/*.fmu built from the current source (`cargo xtask test` builds them first).
+
+mod common;
 
 use std::f64::consts::TAU;
-use std::path::Path;
 
 use lubejoint_cosim::master::{Coupling, MasterError};
 use lubejoint_cosim::study::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 
-fn fmus_present() -> bool {
-    let present = Path::new("fmu-build/JournalBearing.fmu").is_file()
-        && Path::new("fmu-build/SliderCrank.fmu").is_file();
-    if !present && std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_some() {
-        panic!("fmu-build/*.fmu missing: run `cargo xtask fmu`");
-    }
-    present
+/// Fails the test unless fmu-build/ holds both FMUs built from the current source (the cases
+/// below load them by their default paths).
+fn require_fmus() {
+    common::fmu_path(common::FMU);
+    common::fmu_path(common::CRANK_FMU);
 }
 
 fn run(case: &Case) -> CaseResult {
@@ -31,9 +30,7 @@ fn orbit_difference(a: &CaseResult, b: &CaseResult) -> f64 {
 
 #[test]
 fn linearized_cosimulation_matches_the_monolithic_run() {
-    if !fmus_present() {
-        return;
-    }
+    require_fmus();
     // Issue 4's fidelity requirement: within 0.5 % relative RMS in e over the 5th revolution.
     for model in [ModelChoice::Dynamic, ModelChoice::Finite] {
         for ld in [0.2, 0.5] {
@@ -59,9 +56,7 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
 
 #[test]
 fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
-    if !fmus_present() {
-        return;
-    }
+    require_fmus();
     // Over one revolution at L/D = 1.0 (thick film, mild damping) a 1 µs held-force step is
     // stable; it must agree with the linearised coupling to a few percent.
     let mut zoh = Case::paper(ModelChoice::Dynamic, 1.0);
@@ -81,9 +76,7 @@ fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
 
 #[test]
 fn missing_fmu_and_unknown_variable_are_clear_errors() {
-    if !fmus_present() {
-        return;
-    }
+    require_fmus();
     let mut case = Case::paper(ModelChoice::Dynamic, 0.5);
     case.bearing_fmu = "fmu-build/NoSuch.fmu".into();
     let error = run_case(&case, &mut |_| {}).unwrap_err();

@@ -13,8 +13,8 @@ use std::ffi::CStr;
 /// The JournalBearing FMU, loaded for raw calls.
 type Raw = RawFmu;
 
-fn raw() -> Option<Raw> {
-    Some(RawFmu::load(&fmu_path(FMU)?).expect("JournalBearing.fmu loads"))
+fn raw() -> Raw {
+    RawFmu::load(&fmu_path(FMU)).expect("JournalBearing.fmu loads")
 }
 
 /// A logging co-simulation instance that must be created.
@@ -37,7 +37,7 @@ fn declared_categories(raw: &Raw) -> Vec<String> {
 
 #[test]
 fn log_messages_use_declared_categories_and_a_percent_s_format() {
-    let Some(raw) = raw() else { return };
+    let raw = raw();
     let records = Records::default();
     let c = cs(&raw, &records);
     let d = vr(&raw.import, "D");
@@ -94,7 +94,7 @@ fn log_messages_use_declared_categories_and_a_percent_s_format() {
 
 #[test]
 fn debug_logging_is_switched_per_category() {
-    let Some(raw) = raw() else { return };
+    let raw = raw();
     let records = Records::default();
     let c = cs(&raw, &records);
     unsafe {
@@ -129,7 +129,7 @@ fn debug_logging_is_switched_per_category() {
 
 #[test]
 fn instantiate_checks_guid_type_and_arguments() {
-    let Some(raw) = raw() else { return };
+    let raw = raw();
     let records = Records::default();
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
     assert!(raw
@@ -194,7 +194,7 @@ fn instantiate_checks_guid_type_and_arguments() {
 /// it took in its "instantiated" event; a remote host or another scheme is the only warning.
 #[test]
 fn resource_locations_in_every_local_spelling_are_accepted() {
-    let Some(raw) = raw() else { return };
+    let raw = raw();
     let dir = tempfile::tempdir().unwrap();
     let resources = dir.path().join("my fmü").join("résources");
     std::fs::create_dir_all(&resources).unwrap();
@@ -271,7 +271,7 @@ fn messages(records: &Records, status: fmi2Status) -> Vec<String> {
 
 #[test]
 fn null_and_foreign_pointers_are_errors_not_crashes() {
-    let Some(raw) = raw() else { return };
+    let raw = raw();
     let records = Records::default();
     let lib = &raw.lib;
     let f_x = vr(&raw.import, "F_x");

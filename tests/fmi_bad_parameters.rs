@@ -93,9 +93,7 @@ const MUST_BE_POSITIVE: &str = "must be finite and > 0";
 
 #[test]
 fn journal_bearing_refuses_out_of_range_parameters() {
-    let Some([bearing, _]) = raw_fmus() else {
-        return;
-    };
+    let [bearing, _] = raw_fmus();
     for name in ["D", "L", "c", "mu"] {
         for value in [0.0, -0.01, f64::NAN, f64::INFINITY] {
             assert_refused(&bearing, &[(name, Real(value))], MUST_BE_POSITIVE);
@@ -167,9 +165,7 @@ fn journal_bearing_refuses_out_of_range_parameters() {
 
 #[test]
 fn slider_crank_refuses_out_of_range_parameters() {
-    let Some([_, crank]) = raw_fmus() else {
-        return;
-    };
+    let [_, crank] = raw_fmus();
     for name in CRANK_POSITIVE {
         for value in [0.0, -1.0, f64::NAN] {
             assert_refused(&crank, &[(name, Real(value))], MUST_BE_POSITIVE);
@@ -210,9 +206,7 @@ fn slider_crank_refuses_out_of_range_parameters() {
 /// width > 0 that leaves land between equally spaced grooves.
 #[test]
 fn journal_bearing_refuses_bad_supply_parameters() {
-    let Some([bearing, _]) = raw_fmus() else {
-        return;
-    };
+    let [bearing, _] = raw_fmus();
     for supply in 1..=3 {
         let supply = ("supply", Int(supply));
         for value in [-1.0, f64::NAN, f64::INFINITY] {

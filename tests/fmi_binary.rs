@@ -77,9 +77,7 @@ fn version(text: &str) -> Vec<u32> {
 
 #[test]
 fn needs_glibc_2_17_at_most_and_exports_only_the_fmi2_functions() {
-    let Some(fmus) = raw_fmus() else {
-        return;
-    };
+    let fmus = raw_fmus();
     for fmu in &fmus {
         let binary = packaged_binary(fmu);
         let table = tool("objdump", &["-T"], &binary);
@@ -208,24 +206,15 @@ fn run(lib: &Fmi2Binding, fmu: &RawFmu) -> Vec<u64> {
 
 #[test]
 fn the_glibc_2_17_build_computes_bit_for_bit_what_the_native_build_does() {
-    let Some(fmus) = raw_fmus() else {
-        return;
-    };
+    let fmus = raw_fmus();
     // `cargo xtask fmu` builds the native library too (for the metadata tool); the packaged
     // one is the zig-linked build of the same source.
     let native = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/release/liblubejoint.so");
-    if !native.exists() {
-        assert!(
-            std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_none(),
-            "{} missing",
-            native.display()
-        );
-        eprintln!(
-            "SKIPPED: {} missing (run `cargo xtask fmu`)",
-            native.display()
-        );
-        return;
-    }
+    assert!(
+        native.exists(),
+        "{} missing (`cargo xtask fmu` builds it)",
+        native.display()
+    );
     let native = load_library(&native);
     for fmu in &fmus {
         let packaged = run(&fmu.lib, fmu);
@@ -248,9 +237,7 @@ fn the_glibc_2_17_build_computes_bit_for_bit_what_the_native_build_does() {
 
 #[test]
 fn the_packaged_model_description_is_the_committed_one_with_version_and_date() {
-    let Some(fmus) = raw_fmus() else {
-        return;
-    };
+    let fmus = raw_fmus();
     for fmu in &fmus {
         let packaged = fmu
             .model_description_xml()

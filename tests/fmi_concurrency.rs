@@ -110,9 +110,7 @@ fn crank_run(import: &Fmi2Import, k: usize, start: &Barrier) -> Trace {
 
 #[test]
 fn concurrent_instances_give_exactly_the_sequential_results() {
-    let (Some(bearing), Some(crank_path)) = (import(), fmu_path(CRANK_FMU)) else {
-        return;
-    };
+    let (bearing, crank_path) = (import(), fmu_path(CRANK_FMU));
     let crank: Fmi2Import = fmi::import::from_path(crank_path).unwrap();
     let alone = Barrier::new(1);
     let sequential: Vec<(Trace, Trace)> = (0..N)

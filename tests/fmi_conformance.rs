@@ -21,8 +21,8 @@ struct Session {
 }
 
 impl Session {
-    fn new(identifier: &str, start_s: f64, tolerance: Option<f64>) -> Option<Self> {
-        let fmu = RawFmu::load(&fmu_path(identifier)?).expect("the FMU loads");
+    fn new(identifier: &str, start_s: f64, tolerance: Option<f64>) -> Self {
+        let fmu = RawFmu::load(&fmu_path(identifier)).expect("the FMU loads");
         let records = Box::new(Records::default());
         let c = fmu.instantiate(c"discard", &records, false);
         assert!(!c.is_null());
@@ -35,7 +35,7 @@ impl Session {
             session.ok(status, "fmi2SetupExperiment");
             session.ok(lib.fmi2EnterInitializationMode(c), "enter init");
         }
-        Some(session)
+        session
     }
 
     fn exit_init(&self) {
@@ -170,8 +170,8 @@ impl Drop for Session {
 
 /// A bearing stepped once at a valid point (outputs read, as every master does), then with
 /// its journal pushed past the clearance: the film collapses and the step is discarded.
-fn discarded_bearing() -> Option<(Session, Vec<f64>)> {
-    let s = Session::new(FMU, 0.0, None)?;
+fn discarded_bearing() -> (Session, Vec<f64>) {
+    let s = Session::new(FMU, 0.0, None);
     s.exit_init();
     let c_m = 20e-6; // the default clearance
     s.set("e_x", 0.5 * c_m);
@@ -183,14 +183,12 @@ fn discarded_bearing() -> Option<(Session, Vec<f64>)> {
     s.set("e_x", 1.5 * c_m);
     let status = s.step(1e-4, 1e-4);
     assert_eq!(status_name(status), "fmi2Discard", "film collapse");
-    Some((s, valid))
+    (s, valid)
 }
 
 #[test]
 fn bearing_outputs_stay_readable_after_a_discard_with_their_last_valid_values() {
-    let Some((s, valid)) = discarded_bearing() else {
-        return;
-    };
+    let (s, valid) = discarded_bearing();
     // The discarded step started at 1e-4 s and commits nothing: that is the last good time.
     let after = s.checker_post_discard(1e-4);
     assert_eq!(after, valid, "the last valid values, bit for bit");
@@ -208,23 +206,19 @@ fn bearing_outputs_stay_readable_after_a_discard_with_their_last_valid_values() 
 
 #[test]
 fn a_discarded_bearing_refuses_steps_but_resets_and_restores() {
-    let Some((s, _)) = discarded_bearing() else {
-        return;
-    };
+    let (s, _) = discarded_bearing();
     // In stepFailed, fmi2DoStep is not allowed (the master must restore or reset first).
     assert_eq!(status_name(s.step(1e-4, 1e-4)), "fmi2Error");
     // From Error too, fmi2Reset brings it back; then a fresh run works.
     let status = unsafe { s.fmu.lib.fmi2Reset(s.c) };
     s.ok(status, "fmi2Reset");
 
-    let Some((s, _)) = discarded_bearing() else {
-        return;
-    };
+    let (s, _) = discarded_bearing();
     let status = unsafe { s.fmu.lib.fmi2Reset(s.c) };
     s.ok(status, "fmi2Reset straight from stepFailed");
 
     // fmi2SetFMUstate from stepFailed: take a state at a good point, collapse, restore, step.
-    let s = Session::new(FMU, 0.0, None).unwrap();
+    let s = Session::new(FMU, 0.0, None);
     s.exit_init();
     s.set("e_x", 10e-6);
     s.set("omega", 100.0);
@@ -252,8 +246,8 @@ fn a_discarded_bearing_refuses_steps_but_resets_and_restores() {
 
 /// A mechanism pushed sideways by a huge held force: the rod cannot reach the pin any more
 /// (|e_y - r sin q| > l) within the step, after the integrator has accepted internal steps.
-fn discarded_crank() -> Option<(Session, f64)> {
-    let s = Session::new(CRANK_FMU, 0.0, None)?;
+fn discarded_crank() -> (Session, f64) {
+    let s = Session::new(CRANK_FMU, 0.0, None);
     s.exit_init();
     assert_eq!(s.step(0.0, 1e-4), fmi2Status_fmi2OK);
     s.set("F_y", 1e6);
@@ -261,14 +255,12 @@ fn discarded_crank() -> Option<(Session, f64)> {
     assert_eq!(status_name(status), "fmi2Discard");
     let (status, t) = s.last_successful_time();
     s.ok(status, "fmi2LastSuccessfulTime");
-    Some((s, t))
+    (s, t)
 }
 
 #[test]
 fn crank_reports_the_time_of_its_last_committed_internal_step() {
-    let Some((s, t)) = discarded_crank() else {
-        return;
-    };
+    let (s, t) = discarded_crank();
     // The failure comes part-way: by then internal steps were committed, and the outputs
     // (the integrator's state) describe that time, not the step's start.
     assert!(t > 1e-4 && t < 1e-4 + 1e-2, "last successful time {t}");
@@ -282,40 +274,38 @@ fn crank_reports_the_time_of_its_last_committed_internal_step() {
 }
 
 /// The crank angle after one step of `h_s` from `start_s`, and the last successful time.
-fn crank_after_one_step(start_s: f64, h_s: f64) -> Option<(f64, f64)> {
-    let s = Session::new(CRANK_FMU, start_s, None)?;
+fn crank_after_one_step(start_s: f64, h_s: f64) -> (f64, f64) {
+    let s = Session::new(CRANK_FMU, start_s, None);
     s.exit_init();
     assert_eq!(s.step(start_s, h_s), fmi2Status_fmi2OK);
     let (_, q) = s.get_all(&[s.vr("q")]);
     let (_, t) = s.last_successful_time();
-    Some((q[0], t))
+    (q[0], t)
 }
 
 #[test]
 fn crank_starts_at_the_experiments_start_time() {
     // Closed form over one short step: the free crank starts at q = 0 with q̇ = 250 rad/s and
-    // barely slows in 1e-4 s, so q ≈ 250 · 1e-4 = 0.025 rad whatever the start time. (Before,
-    // the mechanism integrated from t = 0 to startTime + h: 2.5 rad for startTime 0.01.)
-    let Some((q, t)) = crank_after_one_step(0.01, 1e-4) else {
-        return;
-    };
+    // barely slows in 1e-4 s, so q ≈ 250 · 1e-4 = 0.025 rad whatever the start time (a
+    // mechanism integrated from t = 0 to startTime + h would give 2.5 rad for startTime 0.01).
+    let (q, t) = crank_after_one_step(0.01, 1e-4);
     assert!((q - 0.025).abs() < 1e-4, "q = {q}");
     assert_eq!(t, 0.01 + 1e-4);
     // The equations are autonomous: the same step from t = 0 gives the same angle (up to
     // the rounding of the clock in the step-size control).
-    let (q0, _) = crank_after_one_step(0.0, 1e-4).unwrap();
+    let (q0, _) = crank_after_one_step(0.0, 1e-4);
     assert!((q - q0).abs() < 1e-12, "{q} vs {q0}");
 }
 
 /// e_x after 2 ms under a stiff linearised film, with the experiment's tolerance and the
 /// `tolerance` parameter as given.
-fn crank_e_x(experiment_tolerance: Option<f64>, parameter_tolerance: f64) -> Option<f64> {
-    let s = Session::new(CRANK_FMU, 0.0, experiment_tolerance)?;
+fn crank_e_x(experiment_tolerance: Option<f64>, parameter_tolerance: f64) -> f64 {
+    let s = Session::new(CRANK_FMU, 0.0, experiment_tolerance);
     s.set("tolerance", parameter_tolerance);
     s.exit_init();
     stiff_film(&s);
     s.ok(s.step(0.0, 2e-3), "fmi2DoStep");
-    Some(s.get_all(&[s.vr("e_x")]).1[0])
+    s.get_all(&[s.vr("e_x")]).1[0]
 }
 
 /// A film-like spring and damper on the pin (F = -K e - C v about e = v = 0), stiff enough to
@@ -328,15 +318,13 @@ fn stiff_film(s: &Session) {
 
 #[test]
 fn a_tolerance_the_master_defines_replaces_the_parameter() {
-    let Some(defined) = crank_e_x(Some(1e-4), 1e-10) else {
-        return;
-    };
-    let parameter = crank_e_x(None, 1e-4).unwrap();
+    let defined = crank_e_x(Some(1e-4), 1e-10);
+    let parameter = crank_e_x(None, 1e-4);
     assert_eq!(
         defined, parameter,
         "toleranceDefined 1e-4 acts as the parameter 1e-4"
     );
-    let tight = crank_e_x(None, 1e-10).unwrap();
+    let tight = crank_e_x(None, 1e-10);
     assert_ne!(defined, tight, "and the two tolerances give different runs");
 }
 
@@ -344,18 +332,16 @@ fn a_tolerance_the_master_defines_replaces_the_parameter() {
 fn e_is_as_accurate_as_the_tolerance_on_the_clearance_scale() {
     // A second run as the reference: the same step at a tolerance 1e4 times tighter. The error
     // in e must scale with tolerance · clearance. Measured: |Δe|/c = 0.04 and 0.07 times the
-    // tolerance; with the former fixed absolute tolerances (1e-10 m, 1e-7 m/s; emulated by
-    // clearance = 1e-10 m / tolerance) it stalls at 1.7e-7 c, 1.7 times the tolerance 1e-7.
-    let Some(reference) = crank_e_x(None, 1e-11) else {
-        return;
-    };
+    // tolerance; fixed absolute tolerances (1e-10 m, 1e-7 m/s; emulated by clearance =
+    // 1e-10 m / tolerance) would stall it at 1.7e-7 c, 1.7 times the tolerance 1e-7.
+    let reference = crank_e_x(None, 1e-11);
     let c_m = 20e-6;
     assert!(
         reference.abs() > 0.01 * c_m,
         "e moves on the clearance scale: {reference}"
     );
     for tolerance in [1e-5, 1e-7] {
-        let e = crank_e_x(None, tolerance).unwrap();
+        let e = crank_e_x(None, tolerance);
         let error = (e - reference).abs() / c_m;
         assert!(
             error < 0.5 * tolerance,

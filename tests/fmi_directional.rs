@@ -215,10 +215,7 @@ struct Tally {
 
 #[test]
 fn every_declared_pair_of_every_model_matches_central_differences() {
-    let Some(fmu) = fmu_path(FMU).map(|p| RawFmu::load(&p).expect("JournalBearing.fmu loads"))
-    else {
-        return;
-    };
+    let fmu = RawFmu::load(&fmu_path(FMU)).expect("JournalBearing.fmu loads");
     let s = structure(&fmu);
     assert_eq!(s.inputs.len(), 5, "the five kinematic inputs");
     assert!(

@@ -19,7 +19,7 @@ fn is_error<T: std::fmt::Debug>(result: Result<T, Fmi2Error>) -> bool {
 
 #[test]
 fn calls_in_the_wrong_state_are_errors() {
-    let Some(import) = import() else { return };
+    let import = import();
     let f_x = vr(&import, "F_x");
     let e_x = vr(&import, "e_x");
     let d = vr(&import, "D");
@@ -80,7 +80,7 @@ fn calls_in_the_wrong_state_are_errors() {
 
 #[test]
 fn step_arguments_are_checked() {
-    let Some(import) = import() else { return };
+    let import = import();
     let fresh = |stop: Option<f64>| {
         let mut fmu = import.instantiate_cs("steps", false, true).unwrap();
         Common::setup_experiment(&mut fmu, None, 0.0, stop).unwrap();
@@ -115,7 +115,7 @@ fn step_arguments_are_checked() {
 /// FMU checks the kinematics itself), and the time does not advance.
 #[test]
 fn film_collapse_and_nan_inputs_discard_the_step() {
-    let Some(import) = import() else { return };
+    let import = import();
     let (e_x, v_x, c) = (vr(&import, "e_x"), vr(&import, "v_x"), vr(&import, "c"));
     for (input, value) in [
         (e_x, 2.0 * 20e-6),
@@ -143,7 +143,7 @@ fn film_collapse_and_nan_inputs_discard_the_step() {
 
 #[test]
 fn bad_parameters_are_rejected_at_exit_initialization() {
-    let Some(import) = import() else { return };
+    let import = import();
     let cases: [(&str, f64); 4] = [("D", -0.02), ("c", 0.0), ("mu", f64::NAN), ("c", 0.5)];
     for (name, value) in cases {
         let mut fmu = in_initialization(&import, "bad");
@@ -202,7 +202,7 @@ fn xml_starts(import: &fmi::fmi2::import::Fmi2Import) -> (Vec<u32>, Vec<f64>, Ve
 
 #[test]
 fn reset_restores_the_start_values_of_the_xml() {
-    let Some(import) = import() else { return };
+    let import = import();
     let (real_vrs, reals, int_vrs, ints) = xml_starts(&import);
     let mut fmu = in_initialization(&import, "reset");
     assert_eq!(
@@ -229,7 +229,7 @@ fn set_inputs(fmu: &mut InstanceCS, input_vrs: &[u32], values: &[f64; 5]) {
 
 #[test]
 fn fmu_state_get_set_and_serialize_round_trip() {
-    let Some(import) = import() else { return };
+    let import = import();
     let input_vrs = vrs(&import, &INPUTS);
     let a = [3e-6, -4e-6, 1e-4, 2e-4, 250.0];
     let b = [-1e-6, 5e-6, 0.0, -3e-4, -80.0];
@@ -271,7 +271,7 @@ fn fmu_state_get_set_and_serialize_round_trip() {
 
 #[test]
 fn two_instances_are_independent() {
-    let Some(import) = import() else { return };
+    let import = import();
     let input_vrs = vrs(&import, &INPUTS);
     let c = vr(&import, "c");
     let mut first = in_initialization(&import, "first");
@@ -301,7 +301,7 @@ fn library_film(spec: FilmSpec) -> Film {
 /// fmi2Discard where it fails (and then restores the last good state).
 #[test]
 fn many_instances_stepped_from_several_threads() {
-    let Some(import) = import() else { return };
+    let import = import();
     let input_vrs = vrs(&import, &INPUTS);
     let force_vrs = vrs(&import, &["F_x", "F_y"]);
     let (model, d, l) = (vr(&import, "model"), vr(&import, "D"), vr(&import, "L"));
@@ -416,7 +416,7 @@ fn configured(
 /// Every output equals the library's evaluate_linearized at the same inputs.
 #[test]
 fn physics_outputs_equal_the_library() {
-    let Some(import) = import() else { return };
+    let import = import();
     let input_vrs = vrs(&import, &INPUTS);
     let output_vrs = vrs(&import, &OUTPUTS);
     for (model, quadrature, points, spec) in specs_and_enums() {
@@ -457,12 +457,12 @@ fn physics_outputs_equal_the_library() {
     }
 }
 
-/// fmi2GetDirectionalDerivative against central differences of the FMU's own outputs
-/// (needs the physics merge). Steps are 1e-4 of each input's scale; the tolerance allows the
+/// fmi2GetDirectionalDerivative against central differences of the FMU's own outputs.
+/// Steps are 1e-4 of each input's scale; the tolerance allows the
 /// O(h²) truncation error.
 #[test]
 fn physics_directional_derivatives_match_finite_differences() {
-    let Some(import) = import() else { return };
+    let import = import();
     let input_vrs = vrs(&import, &INPUTS);
     let unknowns = vrs(&import, &["F_x", "F_y"]);
     let scales = [20e-6, 20e-6, 1e-3, 1e-3, 250.0];

@@ -16,17 +16,12 @@ use fmi::traits::FmiImport;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn old_root() -> Option<PathBuf> {
-    match std::env::var_os("LUBEJOINT_OLD_GLIBC_ROOT") {
-        Some(root) => Some(PathBuf::from(root)),
-        None => {
-            eprintln!(
-                "SKIPPED: LUBEJOINT_OLD_GLIBC_ROOT is not set (`cargo xtask test` sets it when it \
-                 can make a Debian bullseye root with debootstrap, which needs root)"
-            );
-            None
-        }
-    }
+/// The Debian bullseye root `cargo xtask test` makes with debootstrap when it can (that needs
+/// root), which then also runs this file's ignored test.
+fn old_root() -> PathBuf {
+    let root = std::env::var_os("LUBEJOINT_OLD_GLIBC_ROOT")
+        .expect("LUBEJOINT_OLD_GLIBC_ROOT names a root with glibc 2.31 (`cargo xtask test` sets it)");
+    PathBuf::from(root)
 }
 
 /// Runs the loader in the chroot on `binary` (copied in); returns its stdout or stderr.
@@ -110,13 +105,10 @@ fn run_here(fmu: &RawFmu) -> Vec<(String, f64)> {
 }
 
 #[test]
+#[ignore = "needs LUBEJOINT_OLD_GLIBC_ROOT, a glibc 2.31 root (`cargo xtask test` makes one and runs this when it can)"]
 fn the_packaged_fmus_load_and_compute_the_same_on_glibc_2_31() {
-    let Some(root) = old_root() else {
-        return;
-    };
-    let Some(fmus) = raw_fmus() else {
-        return;
-    };
+    let root = old_root();
+    let fmus = raw_fmus();
     for fmu in &fmus {
         let binary = fmu
             .import

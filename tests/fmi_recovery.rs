@@ -9,7 +9,6 @@
 mod common;
 
 use std::f64::consts::TAU;
-use std::path::Path;
 
 use common::*;
 use fmi::fmi2::import::Fmi2Import;
@@ -24,10 +23,6 @@ const LINEARIZATION: [&str; 10] = [
     "F_x", "F_y", "K_xx", "K_xy", "K_yx", "K_yy", "C_xx", "C_xy", "C_yx", "C_yy",
 ];
 const REFERENCES: [&str; 4] = ["e_x_ref", "e_y_ref", "v_x_ref", "v_y_ref"];
-
-fn fmus_present() -> bool {
-    fmu_path(FMU).is_some() && fmu_path(CRANK_FMU).is_some()
-}
 
 /// What a hand-written master saw over one coupled run.
 #[derive(Debug, Default)]
@@ -47,10 +42,8 @@ struct Run {
 /// doubles again. With large steps the mechanism overshoots into the wall (the bearing's
 /// fmi2DoStep discards: film collapse) and the retries must carry the run through.
 fn coupled_run(instance: &str, t_end_s: f64, h_max_s: f64) -> Run {
-    let crank_path = Path::new("fmu-build/SliderCrank.fmu");
-    let mut crank = Slave::load(crank_path, &format!("{instance}-crank")).unwrap();
-    let bearing_path = Path::new("fmu-build/JournalBearing.fmu");
-    let mut bearing = Slave::load(bearing_path, &format!("{instance}-bearing")).unwrap();
+    let mut crank = Slave::load(&fmu_path(CRANK_FMU), &format!("{instance}-crank")).unwrap();
+    let mut bearing = Slave::load(&fmu_path(FMU), &format!("{instance}-bearing")).unwrap();
     crank.enter_init(0.0, t_end_s).unwrap();
     crank.exit_init().unwrap();
     bearing.enter_init(0.0, t_end_s).unwrap();
@@ -124,9 +117,6 @@ fn coupled_run(instance: &str, t_end_s: f64, h_max_s: f64) -> Run {
 
 #[test]
 fn a_collapse_is_undone_and_smaller_steps_complete_the_run() {
-    if !fmus_present() {
-        return;
-    }
     host_log::install();
     // One crank revolution at the nominal 250 rad/s.
     let t_end_s = TAU / 250.0;
@@ -154,9 +144,6 @@ fn a_collapse_is_undone_and_smaller_steps_complete_the_run() {
 
 #[test]
 fn the_master_run_recovers_from_trial_steps_into_the_wall() {
-    if !fmus_present() {
-        return;
-    }
     host_log::install();
     let mut case = Case::paper(ModelChoice::Dynamic, 0.2);
     case.revolutions = 1.0;
@@ -282,15 +269,13 @@ fn error_then_reuse(import: &Fmi2Import, outputs: &[&str], prepare: Prepare) {
 
 #[test]
 fn after_an_error_the_journal_bearing_is_reset_or_restored_and_reused() {
-    let Some(import) = import() else { return };
+    let import = import();
     error_then_reuse(&import, &OUTPUTS, bearing_point);
 }
 
 #[test]
 fn after_an_error_the_slider_crank_is_reset_or_restored_and_reused() {
-    let Some(path) = fmu_path(CRANK_FMU) else {
-        return;
-    };
+    let path = fmu_path(CRANK_FMU);
     let import: Fmi2Import = fmi::import::from_path(path).unwrap();
     let outputs = [
         "e_x",

@@ -1,21 +1,12 @@
 //! The SliderCrank FMU through its real C ABI (the master's `Slave`, i.e. the `fmi` importer):
 //! an FMU state restores to bit-identical continuation, and bad parameters are refused.
 
-use std::path::Path;
+mod common;
 
 use lubejoint_cosim::master::{MasterError, Slave, StepOutcome};
 
-const FMU: &str = "fmu-build/SliderCrank.fmu";
-
-fn slave() -> Option<Slave> {
-    if !Path::new(FMU).is_file() {
-        assert!(
-            std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_none(),
-            "{FMU} missing: run `cargo xtask fmu`"
-        );
-        return None;
-    }
-    Some(Slave::load(Path::new(FMU), "crank").unwrap())
+fn slave() -> Slave {
+    Slave::load(&common::fmu_path(common::CRANK_FMU), "crank").unwrap()
 }
 
 /// Steps with a stiff linearised force (a spring-damper about e = 0) and returns the outputs.
@@ -38,7 +29,7 @@ fn steps(crank: &mut Slave, t0: f64, n: usize, h: f64) -> Vec<[f64; 5]> {
 
 #[test]
 fn restored_state_continues_bit_identically() {
-    let Some(mut crank) = slave() else { return };
+    let mut crank = slave();
     crank.enter_init(0.0, 1.0).unwrap();
     crank.exit_init().unwrap();
     let h = 1e-5;
@@ -54,7 +45,7 @@ fn restored_state_continues_bit_identically() {
 
 #[test]
 fn bad_parameters_are_refused_at_exit_initialization() {
-    let Some(mut crank) = slave() else { return };
+    let mut crank = slave();
     crank.enter_init(0.0, 1.0).unwrap();
     crank.set_real_by_name("rod_length", -0.2).unwrap();
     let error = crank.exit_init().unwrap_err();

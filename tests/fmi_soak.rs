@@ -163,9 +163,7 @@ fn assert_flat(fmu: &str, (before, peak, after): (u64, u64, u64)) {
 
 #[test]
 fn a_million_steps_keep_memory_flat() {
-    let Some([bearing, crank]) = raw_fmus() else {
-        return;
-    };
+    let [bearing, crank] = raw_fmus();
     let records = Records::default();
     let names = |fmu: &RawFmu, names: &[&str]| vrs(&fmu.import, names);
     let bearing_soak = |c| Soak {

@@ -54,7 +54,7 @@ fn library(options: FiniteOptions) -> [f64; 6] {
 /// differs from the periodic film, so the parameter did reach the model).
 #[test]
 fn supply_parameters_reach_the_model() {
-    let Some(import) = import() else { return };
+    let import = import();
     let read = vrs(&import, &READ);
     let periodic = {
         let mut fmu = bearing(&import, &[], &[]);
@@ -107,7 +107,7 @@ fn supply_parameters_reach_the_model() {
 /// other inputs, and serialized into a second instance with the same parameters.
 #[test]
 fn fmu_state_with_a_supply_round_trips() {
-    let Some(import) = import() else { return };
+    let import = import();
     let read = vrs(&import, &READ);
     let input_vrs = vrs(&import, &INPUTS);
     let ints = [("supply", 3), ("groove_count", 2)];

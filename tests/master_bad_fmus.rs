@@ -2,7 +2,7 @@
 //! panics: random bytes, empty and truncated archives, no or invalid modelDescription.xml, a
 //! GUID that does not match the binary, no binary for this platform, a binary that is not a
 //! shared library. A refused instance's own reason (logged by the FMU) reaches the host's log.
-//! Needs fmu-build/*.fmu (`cargo xtask test` builds them first).
+//! Needs fmu-build/*.fmu built from the current source (`cargo xtask test` builds them first).
 
 mod common;
 
@@ -14,17 +14,10 @@ use tempfile::TempDir;
 
 const IDENTIFIERS: [&str; 2] = ["JournalBearing", "SliderCrank"];
 
-/// The entries of the packaged `fmu-build/<identifier>.fmu`, or None when it is not built.
-fn entries(identifier: &str) -> Option<Vec<(String, Vec<u8>)>> {
-    let path = PathBuf::from(format!("fmu-build/{identifier}.fmu"));
-    if !path.is_file() {
-        assert!(
-            std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_none(),
-            "{} missing: run `cargo xtask fmu`",
-            path.display()
-        );
-        return None;
-    }
+/// The entries of the packaged `fmu-build/<identifier>.fmu` (built from the current source,
+/// see `common::fmu_path`).
+fn entries(identifier: &str) -> Vec<(String, Vec<u8>)> {
+    let path = common::fmu_path(identifier);
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
     let entries = (0..archive.len())
         .map(|i| {
@@ -34,7 +27,7 @@ fn entries(identifier: &str) -> Option<Vec<(String, Vec<u8>)>> {
             (file.name().to_owned(), data)
         })
         .collect();
-    Some(entries)
+    entries
 }
 
 fn write_zip(dir: &TempDir, name: &str, entries: &[(String, Vec<u8>)]) -> PathBuf {
@@ -104,20 +97,14 @@ fn without(entries: &[(String, Vec<u8>)], prefix: &str) -> Vec<(String, Vec<u8>)
 #[test]
 fn the_packaged_fmus_load() {
     for identifier in IDENTIFIERS {
-        if entries(identifier).is_none() {
-            return;
-        }
-        let path = PathBuf::from(format!("fmu-build/{identifier}.fmu"));
-        Slave::load(&path, "good").unwrap_or_else(|e| panic!("{e}"));
+        Slave::load(&common::fmu_path(identifier), "good").unwrap_or_else(|e| panic!("{e}"));
     }
 }
 
 #[test]
 fn files_that_are_not_zip_archives_are_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let Some(good) = std::fs::read("fmu-build/JournalBearing.fmu").ok() else {
-        return;
-    };
+    let good = std::fs::read(common::fmu_path(common::FMU)).unwrap();
     // A fixed pseudo-random byte stream (xorshift), so failures reproduce.
     let mut x = 0x9e37_79b9_7f4a_7c15_u64;
     let noise: Vec<u8> = (0..4096)
@@ -147,9 +134,7 @@ fn files_that_are_not_zip_archives_are_refused() {
 fn a_missing_or_invalid_model_description_is_named() {
     let dir = tempfile::tempdir().unwrap();
     for identifier in IDENTIFIERS {
-        let Some(entries) = entries(identifier) else {
-            return;
-        };
+        let entries = entries(identifier);
         let path = write_zip(
             &dir,
             &format!("{identifier}-no-xml.fmu"),
@@ -186,9 +171,7 @@ fn a_guid_that_does_not_match_the_binary_is_refused_with_the_fmus_reason() {
     let dir = tempfile::tempdir().unwrap();
     common::host_log::install();
     for identifier in IDENTIFIERS {
-        let Some(entries) = entries(identifier) else {
-            return;
-        };
+        let entries = entries(identifier);
         let xml = xml_of(&entries);
         let start = xml.find("guid=\"{").unwrap() + "guid=\"{".len();
         let guid = &xml[start..start + 36];
@@ -215,9 +198,7 @@ fn a_guid_that_does_not_match_the_binary_is_refused_with_the_fmus_reason() {
 fn a_missing_or_broken_binary_is_named() {
     let dir = tempfile::tempdir().unwrap();
     for identifier in IDENTIFIERS {
-        let Some(entries) = entries(identifier) else {
-            return;
-        };
+        let entries = entries(identifier);
         let expected = format!("binaries/linux64/{identifier}.so");
         let bare = without(&entries, "binaries/");
         let path = write_zip(&dir, &format!("{identifier}-no-binary.fmu"), &bare);
@@ -250,13 +231,11 @@ fn a_missing_or_broken_binary_is_named() {
 #[test]
 fn the_master_run_stops_at_a_bad_fmu_with_the_load_error() {
     let dir = tempfile::tempdir().unwrap();
-    let (Some(bearing), Some(_)) = (entries("JournalBearing"), entries("SliderCrank")) else {
-        return;
-    };
+    let bearing = entries(common::FMU);
     let path = write_zip(&dir, "run-no-binary.fmu", &without(&bearing, "binaries/"));
     let setup = CoSimulationSetup {
         bearing_fmu: path.clone(),
-        crank_fmu: "fmu-build/SliderCrank.fmu".into(),
+        crank_fmu: common::fmu_path(common::CRANK_FMU),
         bearing_parameters: vec![],
         crank_parameters: vec![],
         coupling: Coupling::linearized_default(),

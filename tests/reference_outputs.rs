@@ -166,9 +166,9 @@ fn interpolate(table: &Table, t_s: f64) -> Vec<f64> {
 
 /// Replays `<model>_in.csv` into the packaged FMU (default parameters) as an importer does
 /// (the inputs of each reference time set, then the step to it) and returns how far its
-/// outputs deviate from `<model>_ref.csv`; None when the FMU has not been built.
-fn replay(model: &str) -> Option<(Vec<String>, Deviation)> {
-    let fmu = RawFmu::load(&fmu_path(model)?).expect("the FMU loads");
+/// outputs deviate from `<model>_ref.csv`.
+fn replay(model: &str) -> (Vec<String>, Deviation) {
+    let fmu = RawFmu::load(&fmu_path(model)).expect("the FMU loads");
     let inputs = Table::read(model, "_in.csv");
     let reference = Table::read(model, "_ref.csv");
     assert!(reference.names.len() <= 10, "the cross-check's limit");
@@ -206,14 +206,12 @@ fn replay(model: &str) -> Option<(Vec<String>, Deviation)> {
     }
     // SAFETY: a live instance.
     unsafe { fmu.lib.fmi2FreeInstance(c) };
-    Some((reference.names, deviation))
+    (reference.names, deviation)
 }
 
 #[test]
 fn journal_bearing_reproduces_its_reference() {
-    let Some((names, deviation)) = replay(FMU) else {
-        return;
-    };
+    let (names, deviation) = replay(FMU);
     // The FMU runs the same model code: only rounding may differ.
     deviation.check(FMU, &names, 1e-12);
 }
@@ -292,9 +290,7 @@ fn journal_bearing_reference_matches_the_short_bearing_definition() {
 
 #[test]
 fn slider_crank_reproduces_its_reference() {
-    let Some((names, deviation)) = replay(CRANK_FMU) else {
-        return;
-    };
+    let (names, deviation) = replay(CRANK_FMU);
     // The FMU integrates at its default tolerance (rtol 1e-6), the reference at 1e-10: over
     // 500 communication steps the global error stays below 1e-4 of each signal's range
     // (measured: at most 2e-5, in the mechanical energy, whose range is small).

@@ -226,6 +226,36 @@ fn dynamic_equals_gumbel_in_steady_rotation() {
 }
 
 #[test]
+fn gumbel_keeps_the_fixed_half_under_reversed_rotation() {
+    // Gümbel integrates ψ ∈ [0, π] whatever the sign of ω − 2φ̇ (the paper's Eqs. 10–11,
+    // docs/theory.md section 2.2). Steady rotation (ε̇ = φ̇ = 0) then has the closed form
+    // F_r = −2kε²ω/(1 − ε²)², F_t = kπεω/(2(1 − ε²)^(3/2)), k = μRL³/(2c²): for ω < 0 the
+    // radial force points out of the centre, toward the wall. The Dynamic model keeps the half
+    // where the pressure is positive, ψ ∈ [π, 2π] for ω < 0, whose J11 has the other sign and
+    // the same J20: the same tangential force and the opposite, restoring, radial one.
+    let g = geometry();
+    let k_ns = g.viscosity_pa_s * g.radius_m() * g.length_m.powi(3) / (2.0 * g.clearance_m.powi(2));
+    for eps in [0.1, 0.5, 0.9] {
+        for phi in [0.3, 2.5, -1.7] {
+            let omega = -250.0;
+            let k = state(eps, phi, 0.0, 0.0, omega);
+            let (e_r, e_t) = ([phi.cos(), phi.sin()], [-phi.sin(), phi.cos()]);
+            let along = |f: [f64; 2], u: [f64; 2]| f[0] * u[0] + f[1] * u[1];
+            let s2 = 1.0 - eps * eps;
+            let f_r = -2.0 * k_ns * eps * eps * omega / (s2 * s2);
+            let f_t = k_ns * PI * eps * omega / (2.0 * s2.powf(1.5));
+            let gumbel = f(&Gumbel::new(g).unwrap().evaluate(&k).unwrap());
+            assert!(along(gumbel, e_r) > 0.0, "eps {eps}: pulled toward the wall");
+            let expected = [f_r * e_r[0] + f_t * e_t[0], f_r * e_r[1] + f_t * e_t[1]];
+            assert!(rel_err(gumbel, expected) < 1e-12, "eps {eps}: {gumbel:?} vs {expected:?}");
+            let dynamic = f(&Dynamic::new(g, Quadrature::Exact).unwrap().evaluate(&k).unwrap());
+            let mirror = [-f_r * e_r[0] + f_t * e_t[0], -f_r * e_r[1] + f_t * e_t[1]];
+            assert!(rel_err(dynamic, mirror) < 1e-12, "eps {eps}: {dynamic:?} vs {mirror:?}");
+        }
+    }
+}
+
+#[test]
 fn rectangle_rule_converges_to_exact() {
     // The midpoint rule's error must fall as N grows (≈ N⁻²) towards the closed form.
     for &(eps, phi, ed, pd, w) in &CASES[1..8] {

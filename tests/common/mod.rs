@@ -12,35 +12,36 @@ pub mod raw;
 pub const FMU: &str = "JournalBearing";
 pub const CRANK_FMU: &str = "SliderCrank";
 
-/// `fmu-build/<identifier>.fmu`, or None (with a message) when it has not been built. Under
-/// `cargo xtask test` (LUBEJOINT_REQUIRE_FMU=1) a missing FMU is a failure, not a skip.
-pub fn fmu_path(identifier: &str) -> Option<PathBuf> {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("fmu-build/{identifier}.fmu"));
-    if !path.exists() {
-        let message = format!(
-            "{} is missing: run `cargo xtask fmu` first (or `cargo xtask test`)",
-            path.display()
-        );
-        if std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_some() {
-            panic!("{message}");
-        }
-        eprintln!("SKIPPED: {message}");
-        return None;
+#[path = "../../xtask/src/source_stamp.rs"]
+mod source_stamp;
+
+/// `fmu-build/<identifier>.fmu`. Panics, so the test fails rather than passes, when the FMU
+/// is missing or fmu-build/ was not packaged from the current source (its source stamp
+/// differs): run `cargo xtask fmu`, or `cargo xtask test`, which builds them first.
+pub fn fmu_path(identifier: &str) -> PathBuf {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if let Err(message) = source_stamp::check_fresh(&root) {
+        panic!("{message}");
     }
-    Some(path)
+    let path = root.join(format!("fmu-build/{identifier}.fmu"));
+    assert!(
+        path.is_file(),
+        "{} is missing although fmu-build/ is stamped: run `cargo xtask fmu`",
+        path.display()
+    );
+    path
 }
 
-/// The packaged JournalBearing FMU through the importer, or None (see [`fmu_path`]).
-pub fn import() -> Option<Fmi2Import> {
-    Some(fmi::import::from_path(fmu_path(FMU)?).expect("the FMU imports"))
+/// The packaged JournalBearing FMU through the importer (see [`fmu_path`]).
+pub fn import() -> Fmi2Import {
+    fmi::import::from_path(fmu_path(FMU)).expect("the FMU imports")
 }
 
-/// Both packaged FMUs with their binaries loaded for raw calls, or None (see [`fmu_path`]).
-pub fn raw_fmus() -> Option<[raw::RawFmu; 2]> {
-    let bearing = raw::RawFmu::load(&fmu_path(FMU)?).expect("JournalBearing.fmu loads");
-    let crank = raw::RawFmu::load(&fmu_path(CRANK_FMU)?).expect("SliderCrank.fmu loads");
-    Some([bearing, crank])
+/// Both packaged FMUs with their binaries loaded for raw calls (see [`fmu_path`]).
+pub fn raw_fmus() -> [raw::RawFmu; 2] {
+    let bearing = raw::RawFmu::load(&fmu_path(FMU)).expect("JournalBearing.fmu loads");
+    let crank = raw::RawFmu::load(&fmu_path(CRANK_FMU)).expect("SliderCrank.fmu loads");
+    [bearing, crank]
 }
 
 /// Value reference of `name`, read from the FMU's own modelDescription.xml.

@@ -64,9 +64,7 @@ fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
 
 #[test]
 fn random_call_sequences_follow_the_fmi2_state_machine() {
-    let Some(fmus) = common::raw_fmus() else {
-        return;
-    };
+    let fmus = common::raw_fmus();
     let tables = [0, 1].map(|i| {
         Table::parse(
             &fmus[i]
@@ -144,9 +142,7 @@ fn random_call_sequences_follow_the_fmi2_state_machine() {
 /// watchdog's limit.
 #[test]
 fn every_bit_flip_of_a_serialized_state_is_refused_or_harmless() {
-    let Some(fmus) = common::raw_fmus() else {
-        return;
-    };
+    let fmus = common::raw_fmus();
     start_watchdog(Duration::from_secs(env(
         "LUBEJOINT_FUZZ_CALL_TIMEOUT_S",
         20,

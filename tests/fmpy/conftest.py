@@ -41,9 +41,46 @@ def _required_file(variable, default, hint):
     return path
 
 
+# The inputs of the FMU build and their hash, as xtask/src/source_stamp.rs defines them.
+_STAMP_SOURCES = ["src", "modelDescription", "build.rs", "Cargo.toml", "Cargo.lock",
+                  ".cargo/config.toml"]
+
+
+def source_stamp(root):
+    """64-bit FNV-1a over each source file (sorted '/'-separated relative path, a 0 byte, the
+    length as 8 little-endian bytes, the content), as 16 hex digits."""
+    files = []
+    for source in _STAMP_SOURCES:
+        path = root / source
+        if path.is_dir():
+            files += [p.relative_to(root).as_posix() for p in path.rglob("*") if not p.is_dir()]
+        else:
+            files.append(source)
+    value = 0xCBF29CE484222325
+    for relative in sorted(files, key=lambda name: name.encode()):
+        path = root / relative
+        content = path.read_bytes() if path.is_file() else b""
+        for chunk in (relative.encode(), b"\0", len(content).to_bytes(8, "little"), content):
+            for byte in chunk:
+                value = ((value ^ byte) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return f"{value:016x}"
+
+
 @pytest.fixture(scope="session")
 def fmu_dir():
-    return pathlib.Path(os.environ.get("LUBEJOINT_FMU_DIR") or ROOT / "fmu-build")
+    """fmu-build/ (or LUBEJOINT_FMU_DIR), failing the test unless its source stamp is that of
+    the current source: the harness never runs against missing or stale FMUs."""
+    directory = pathlib.Path(os.environ.get("LUBEJOINT_FMU_DIR") or ROOT / "fmu-build")
+    stamp_file = directory / "source-stamp"
+    rebuild = "run `cargo xtask fmu` (`cargo xtask test` does it first)"
+    if not stamp_file.is_file():
+        pytest.fail(f"{stamp_file} does not exist: the FMUs are not known to be built; {rebuild}",
+                    pytrace=False)
+    written, current = stamp_file.read_text().strip(), source_stamp(ROOT)
+    if written != current:
+        pytest.fail(f"the FMUs in {directory} are stale (stamp {written}, source {current}); "
+                    f"{rebuild}", pytrace=False)
+    return directory
 
 
 @pytest.fixture(scope="session")

@@ -60,8 +60,8 @@ def read_result(path):
 
 @pytest.mark.parametrize("fmu", ["bearing_fmu", "crank_fmu"])
 def test_each_fmu_alone_runs_without_a_warning(omsimulator, fmu, request, tmp_path):
-    # OMSimulator passes the resources as file:////<dir>/resources, a spelling the FMUs
-    # used to reject with a warning.
+    # OMSimulator passes the resources as file:////<dir>/resources, a spelling the FMUs must
+    # accept without a warning.
     run(omsimulator, request.getfixturevalue(fmu), tmp_path, "--stopTime=0.01")
 
 

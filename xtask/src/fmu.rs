@@ -102,6 +102,15 @@ fn replace_generated(text: &str, identifier: &str, table: &str) -> Result<String
 /// returns the FMU archives.
 pub fn build_fmus() -> Result<Vec<PathBuf>> {
     let started = Instant::now();
+    // The stamp of the source as it is when the build starts; removed until every archive is
+    // written, so a failed build leaves FMUs that the tests refuse.
+    let stamp = crate::source_stamp::source_stamp(&root())?;
+    let stamp_path = root().join(crate::source_stamp::STAMP_FILE);
+    match fs::remove_file(&stamp_path) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(format!("cannot remove {}: {e}", stamp_path.display())),
+    }
     build_release()?;
     let library = crate::zig::build_glibc_baseline()?;
     let binary =
@@ -139,6 +148,8 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
     }
     let system = ssp::write_ssp(&out_dir, &built)?;
     eprintln!("xtask: wrote {}", system.display());
+    fs::write(&stamp_path, format!("{stamp}\n"))
+        .map_err(|e| format!("cannot write {}: {e}", stamp_path.display()))?;
     eprintln!(
         "xtask: `cargo xtask fmu` took {:.1} s",
         started.elapsed().as_secs_f64()
@@ -206,8 +217,9 @@ pub fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result {
     Ok(())
 }
 
-/// `cargo xtask test`: the FMU tests must find fresh FMUs, and fail (not skip) without them.
-/// Returns the summed counts with the outcome.
+/// `cargo xtask test`, after `fmu`: the FMU tests find FMUs stamped with the current source
+/// (they fail on missing or stale ones). The glibc 2.31 test is `#[ignore]`d, so reported as
+/// skipped, unless an old root could be made. Returns the summed counts with the outcome.
 pub fn cargo_test(extra: &[String]) -> (Counts, Result) {
     // Cargo's last "test result" line is often a binary without tests (doc tests); CI and
     // people want the total, so the output is passed through and summed.
@@ -217,10 +229,13 @@ pub fn cargo_test(extra: &[String]) -> (Counts, Result) {
         .current_dir(root())
         .args(["test", "--workspace", "--release"])
         .args(extra)
-        .env("LUBEJOINT_REQUIRE_FMU", "1")
         .stdout(Stdio::piped());
     if let Some(old_root) = crate::old_root::old_glibc_root() {
         command.env("LUBEJOINT_OLD_GLIBC_ROOT", old_root);
+        if !extra.iter().any(|a| a == "--") {
+            command.arg("--");
+        }
+        command.arg("--include-ignored");
     }
     let child = command.spawn();
     let mut child = match child {

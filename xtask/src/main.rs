@@ -26,6 +26,8 @@ mod fmu;
 mod harness;
 mod memcheck;
 mod old_root;
+#[allow(dead_code)] // `check_fresh` is for the tests that include this file
+mod source_stamp;
 mod ssp;
 mod system;
 mod validate;

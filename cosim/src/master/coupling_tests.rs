@@ -1,6 +1,7 @@
-//! The linearised coupling with the real FMUs (fmu-build/, from `cargo xtask fmu`): failed
-//! bearing outputs in trial steps are redone smaller, a persistent failure ends the run at
-//! min_step_s with the bearing's reason, and steps forced through at min_step_s are counted.
+//! The linearised coupling with the real FMUs (fmu-build/, from `cargo xtask fmu` on the
+//! current source): failed bearing outputs in trial steps are redone smaller, a persistent
+//! failure ends the run at min_step_s with the bearing's reason, and steps forced through at
+//! min_step_s are counted.
 //! Faults are injected by handing the real bearing FMU a journal at the clearance, so it
 //! answers fmi2Error from its own fmi2GetReal and goes into its Error state.
 
@@ -9,22 +10,17 @@ use crate::master::{load, CommunicationPoint, MasterError};
 use crate::study::{Case, ModelChoice};
 use std::path::PathBuf;
 
-/// `fmu-build/<id>.fmu` of the workspace, or None (skipped) when absent; under
-/// `cargo xtask test` (LUBEJOINT_REQUIRE_FMU=1) a missing FMU fails.
-fn fmu(identifier: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(format!("fmu-build/{identifier}.fmu"));
-    if path.exists() {
-        return Some(path);
+#[path = "../../../xtask/src/source_stamp.rs"]
+mod source_stamp;
+
+/// `fmu-build/<id>.fmu` of the workspace. Panics, so the test fails, when fmu-build/ is
+/// missing or was not packaged from the current source (`cargo xtask fmu` builds it).
+fn fmu(identifier: &str) -> PathBuf {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    if let Err(message) = source_stamp::check_fresh(&root) {
+        panic!("{message}");
     }
-    let message = format!("{} is missing: run `cargo xtask fmu` first", path.display());
-    assert!(
-        std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_none(),
-        "{message}"
-    );
-    eprintln!("SKIPPED: {message}");
-    None
+    root.join(format!("fmu-build/{identifier}.fmu"))
 }
 
 struct Run {
@@ -35,11 +31,11 @@ struct Run {
 
 /// The paper's dynamic bearing at L/D = 0.5 over a quarter revolution, linearised coupling
 /// `coupling`, with `fault` deciding which trial steps (t, h) fail in the bearing.
-fn coupled(coupling: Coupling, fault: Option<Box<dyn FnMut(f64, f64) -> bool>>) -> Option<Run> {
+fn coupled(coupling: Coupling, fault: Option<Box<dyn FnMut(f64, f64) -> bool>>) -> Run {
     let mut case = Case::paper(ModelChoice::Dynamic, 0.5);
     case.revolutions = 0.25;
-    case.bearing_fmu = fmu("JournalBearing")?;
-    case.crank_fmu = fmu("SliderCrank")?;
+    case.bearing_fmu = fmu("JournalBearing");
+    case.crank_fmu = fmu("SliderCrank");
     let setup = case.cosimulation_setup(coupling);
     let end_s = setup.end_time_s;
     let mut crank = load(&setup.crank_fmu, "crank", &setup.crank_parameters, end_s).unwrap();
@@ -73,11 +69,11 @@ fn coupled(coupling: Coupling, fault: Option<Box<dyn FnMut(f64, f64) -> bool>>) 
         max_step_s,
         &mut |p| points.push(p),
     );
-    Some(Run {
+    Run {
         result,
         stats: coupler.stats,
         points,
-    })
+    }
 }
 
 /// (q, e_x, e_y) at `t_s`, linearly interpolated between communication points.
@@ -102,16 +98,13 @@ fn fails_long_steps_early(t_s: f64, h_s: f64) -> bool {
 
 #[test]
 fn failed_bearing_outputs_in_trial_steps_are_redone_smaller() {
-    let Some(clean) = coupled(Coupling::linearized_default(), None) else {
-        return;
-    };
+    let clean = coupled(Coupling::linearized_default(), None);
     clean.result.unwrap();
     assert_eq!(clean.stats.failed_trials, 0);
     let faulty = coupled(
         Coupling::linearized_default(),
         Some(Box::new(fails_long_steps_early)),
-    )
-    .unwrap();
+    );
     faulty.result.unwrap();
     let stats = faulty.stats;
     assert!(stats.failed_trials >= 1, "{stats:?}");
@@ -138,12 +131,10 @@ fn failed_bearing_outputs_in_trial_steps_are_redone_smaller() {
 
 #[test]
 fn a_persistent_bearing_failure_ends_the_run_at_min_step_with_its_reason() {
-    let Some(run) = coupled(
+    let run = coupled(
         Coupling::linearized_default(),
         Some(Box::new(|t_s, _| t_s >= 1e-3)),
-    ) else {
-        return;
-    };
+    );
     let error = run.result.unwrap_err();
     let MasterError::TrialFailed {
         t_s,
@@ -175,9 +166,7 @@ fn steps_forced_through_at_min_step_are_counted() {
         min_step_s: 1e-5,
         max_step_s: 1e-5,
     };
-    let Some(forced) = coupled(strict, None) else {
-        return;
-    };
+    let forced = coupled(strict, None);
     forced.result.unwrap();
     let stats = forced.stats;
     assert!(stats.forced_steps >= 1, "{stats:?}");
@@ -194,6 +183,6 @@ fn steps_forced_through_at_min_step_are_counted() {
             .all(|&h| h >= 1e-5 * (1.0 - 1e-9)),
         "{stats:?}"
     );
-    let clean = coupled(Coupling::linearized_default(), None).unwrap();
+    let clean = coupled(Coupling::linearized_default(), None);
     assert_eq!(clean.stats.forced_steps, 0, "{:?}", clean.stats);
 }

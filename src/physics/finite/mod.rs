@@ -1,5 +1,5 @@
 //! The Finite model: a finite-volume solution of the full 2-D Reynolds equation
-//! (docs/theory.md section 2 item 4; paper Section 2.4).
+//! (docs/theory.md section 2.3; paper Section 2.4).
 //!
 //! * mesh.rs: θ cells fixed to the line of centres (optionally graded toward h_min), z cells
 //!   folded about the mid-plane (the solution is even in z).

@@ -1,5 +1,5 @@
 //! Gümbel: the short-bearing pressure kept over the fixed half ψ ∈ [0, π] from the maximum to
-//! the minimum film, whatever its sign (docs/theory.md section 2, model 2; paper Eqs. 10–11).
+//! the minimum film, whatever its sign (docs/theory.md section 2.2, model 2; paper Eqs. 10–11).
 
 use super::integrals::JIntegrals;
 use super::kinematics::{force_scale, sqrt_one_minus_sq, Frame};

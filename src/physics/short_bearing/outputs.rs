@@ -1,20 +1,21 @@
 //! Derived outputs shared by the short-bearing models: p_max and its angle, θ1/θ2, friction
 //! torque and power loss.
 //!
-//! Friction (docs/theory.md section 2, "Petroff-type"): the shear stress of the film on the journal
-//! surface is τ = −μRω/h − (h/2R) ∂p/∂θ (Couette plus Poiseuille part; the journal surface moves
-//! at Rω, the bearing is still). Its torque about the journal axis, counter-clockwise positive,
-//! is the torque of the film on the journal:
+//! Friction (docs/theory.md section 2.4, "The Petroff assumption"): the shear stress of the
+//! film on the journal surface is τ = −μRω/h − (h/2R) ∂p/∂θ (Couette plus Poiseuille part;
+//! the journal surface moves at Rω, the bearing is still). Its torque about the journal axis,
+//! counter-clockwise positive, is the torque of the film on the journal:
 //!
 //! ```text
 //! T = −μ R³ ω L ∫₀^2π dθ/h  +  ½ ∫∫ p ∂θh R dθ dz
 //!   = −2π μ R³ L ω / (c √(1 − ε²))  −  ½ (e × F)
 //! ```
 //!
-//! The Couette term is taken over the full film (the cavitated zone still carries lubricant
-//! streamers); the pressure term is integrated by parts, which turns it into −½ e × F for any of
-//! the three pressure fields. Translation of the journal surface (∝ |v|, c/R smaller than Rω)
-//! is dropped like the other c/R terms.
+//! The Couette term is taken over the full film, as if the cavitated zone were full of oil: an
+//! assumption, which over-predicts the Couette part by up to 4/3 at high ε (see the theory).
+//! The pressure term is −½ e × F for any pressure field, since ∂θh = e_x sin θ − e_y cos θ.
+//! Translation of the journal surface (∝ |v|, c/R smaller than Rω) is dropped like the other
+//! c/R terms.
 //!
 //! Power loss = viscous dissipation = Couette part μR³ω²L∫dθ/h plus the axial Poiseuille part
 //! ∫∫ h³ (∂z p)²/(12μ) R dθ dz = μRL³/(4c) ∫ (a cosψ + b sinψ)²/(1 + ε cosψ)³ dψ ≥ 0,

@@ -1,5 +1,5 @@
 //! Sommerfeld: the short-bearing pressure kept over the full circle, negative part included
-//! (docs/theory.md section 2, model 1; paper Eqs. 8–9).
+//! (docs/theory.md section 2.2, model 1; paper Eqs. 8–9).
 
 use super::kinematics::{force_scale, Frame};
 use super::linearize::GenericForce;
