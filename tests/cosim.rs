@@ -66,12 +66,13 @@ fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
     linearized.coupling = CaseCoupling::Fmi(Coupling::linearized_default());
     let (a, b) = (run(&zoh), run(&linearized));
     let last = |r: &CaseResult| *r.samples.last().unwrap();
-    let (pa, pb) = (last(&a), last(&b));
-    assert!((pa.q_rad - TAU).abs() < 1e-9 && (pb.q_rad - TAU).abs() < 1e-9);
-    assert!(
-        (pa.e_m - pb.e_m).norm() < 0.03 * pb.e_m.norm(),
-        "{pa:?} vs {pb:?}"
-    );
+    assert!((last(&a).q_rad - TAU).abs() < 1e-9 && (last(&b).q_rad - TAU).abs() < 1e-9);
+    // The whole orbit, not one sample: a held force that went unstable mid-revolution and
+    // came back would pass a last-sample check.
+    let difference = errors::orbit_relative_rms(&a.samples, &b.samples, (0.0, TAU))
+        .expect("both runs sample the same crank angles");
+    eprintln!("zoh 1 µs vs linearised, L/D 1.0: relative RMS difference in e {:.3} %", 100.0 * difference);
+    assert!(difference < 0.03, "relative RMS difference in e {difference}");
 }
 
 #[test]

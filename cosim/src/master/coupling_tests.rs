@@ -105,12 +105,10 @@ fn fails_long_steps_early(t_s: f64, h_s: f64) -> bool {
 /// trials (whose restore must also put the inputs back) are among them.
 #[test]
 fn the_bearing_steps_from_the_inputs_at_the_start_of_each_step() {
-    let Some(run) = coupled(
+    let run = coupled(
         Coupling::linearized_default(),
         Some(Box::new(fails_long_steps_early)),
-    ) else {
-        return;
-    };
+    );
     run.result.unwrap();
     assert!(run.stats.rejected_steps >= 1, "{:?}", run.stats);
     assert!(run.bearing_steps.len() > run.stats.accepted_steps);
