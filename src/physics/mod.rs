@@ -4,13 +4,13 @@
 //! [`Film::new`] builds it. The core is plain Rust: no FFI, no global state.
 #![forbid(unsafe_code)]
 
-mod any;
+mod dispatch;
 mod film;
 pub mod finite;
 pub mod short_bearing;
 mod spec;
 
-pub use any::Film;
+pub use dispatch::Film;
 pub use film::*;
 pub use finite::Finite;
 pub use short_bearing::{Dynamic, Gumbel, Sommerfeld};

@@ -47,7 +47,7 @@ pub(super) struct Frame {
 
 /// A direction of differentiation of the coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Direction {
+pub(super) enum Perturbation {
     /// e_r, including the motion of a graded mesh with ε.
     Radial,
     /// e_t with the mesh held fixed (used only at e = 0, where the mesh direction is +X).
@@ -115,7 +115,7 @@ impl Columns {
         mesh: &ThetaMesh,
         axial: &AxialMesh,
         frame: &Frame,
-        direction: Direction,
+        direction: Perturbation,
     ) {
         let n = mesh.n;
         self.resize(n);
@@ -123,7 +123,7 @@ impl Columns {
         self.supply_pressure_pa = 0.0;
         let (c, x, dz) = (frame.clearance_m, frame.e_r, axial.dz);
         let (mu, r) = (frame.viscosity_pa_s, frame.radius_m);
-        let moving = direction == Direction::Radial;
+        let moving = direction == Perturbation::Radial;
         for k in 0..n {
             let (c0, c1) = (mesh.cos_face[k], mesh.cos_face[k + 1]);
             let (s0, s1) = (mesh.sin_face[k], mesh.sin_face[k + 1]);
@@ -139,8 +139,8 @@ impl Columns {
             };
             // dh/dx at a node of angle ψ moving at rate ψ': explicit part + x·(−sin ψ)·ψ'.
             let dh = |cos: f64, sin: f64, rate: f64| match direction {
-                Direction::Radial => cos - x * sin * rate,
-                Direction::TangentialFixedMesh => sin,
+                Perturbation::Radial => cos - x * sin * rate,
+                Perturbation::TangentialFixedMesh => sin,
                 _ => 0.0,
             };
             let h_face = c + x * c1;
@@ -162,15 +162,15 @@ impl Columns {
             let (dc0, dc1) = (-s0 * r0, -s1 * r1);
             let (ds0, ds1) = (c0 * r0, c1 * r1);
             let (couette, squeeze) = match direction {
-                Direction::Radial => (
+                Perturbation::Radial => (
                     6.0 * mu * frame.omega * ((c1 - c0) + x * (dc1 - dc0)),
                     12.0 * mu * (frame.v_r * (ds1 - ds0) - frame.v_t * (dc1 - dc0)),
                 ),
-                Direction::TangentialFixedMesh => (6.0 * mu * frame.omega * (s1 - s0), 0.0),
-                Direction::RadialVelocity => (0.0, 12.0 * mu * (s1 - s0)),
-                Direction::TangentialVelocity => (0.0, -12.0 * mu * (c1 - c0)),
-                Direction::Omega => (6.0 * mu * x * (c1 - c0), 0.0),
-                Direction::SupplyShift => (0.0, 0.0),
+                Perturbation::TangentialFixedMesh => (6.0 * mu * frame.omega * (s1 - s0), 0.0),
+                Perturbation::RadialVelocity => (0.0, 12.0 * mu * (s1 - s0)),
+                Perturbation::TangentialVelocity => (0.0, -12.0 * mu * (c1 - c0)),
+                Perturbation::Omega => (6.0 * mu * x * (c1 - c0), 0.0),
+                Perturbation::SupplyShift => (0.0, 0.0),
             };
             self.beta[k] = -dz * (couette + squeeze);
             self.force_r[k] = r * dz * (ds1 - ds0);

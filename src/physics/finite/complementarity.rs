@@ -112,17 +112,25 @@ fn max_abs(values: &[f64]) -> f64 {
 }
 
 /// Primal–dual active-set solve of the complementarity problem, starting from `cavitated`
-/// (updated in place). Returns the number of linear solves.
+/// (updated in place). The cells flagged in `locked` (empty: none) stay cavitated whatever
+/// their residual (the mass-conserving film's cavity, whose content is not full). Returns the
+/// number of linear solves.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn solve_reynolds(
     ws: &mut Workspace,
     coef: &Columns,
     axial: &AxialMesh,
     modes: &AxialModes,
     tolerance: f64,
+    locked: &[bool],
     cavitated: &mut [bool],
     p: &mut [f64],
 ) -> Result<usize, FilmError> {
     let cells = p.len();
+    let is_locked = |c: usize| locked.get(c).copied().unwrap_or(false);
+    for (c, flag) in cavitated.iter_mut().enumerate() {
+        *flag |= is_locked(c);
+    }
     let n = coef.g.len();
     let m = axial.m;
     // Monotone convergence bounds the count by the number of cells; the margin covers a first
@@ -146,7 +154,7 @@ pub(super) fn solve_reynolds(
         let threshold = -tolerance * b_scale;
         ws.reopened.clear();
         for (&c, &r) in partial.iter().zip(residuals) {
-            if r < threshold {
+            if r < threshold && !is_locked(c) {
                 worst = worst.max(-r / b_scale);
                 ws.reopened.push(c);
             }
@@ -158,7 +166,7 @@ pub(super) fn solve_reynolds(
             let (p_next, p_prev) = (&p[next * m..(next + 1) * m], &p[prev * m..(prev + 1) * m]);
             for (j, ((w, pn), pp)) in axial.weight.iter().zip(p_next).zip(p_prev).enumerate() {
                 let r = -w * (g_next * pn + g_prev * pp + source);
-                if r < threshold {
+                if r < threshold && !is_locked(cell(k, j, m)) {
                     worst = worst.max(-r / b_scale);
                     ws.reopened.push(cell(k, j, m));
                 }

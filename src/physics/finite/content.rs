@@ -1,22 +1,19 @@
-//! The film content of the mass-conserving model: the film fraction of every cell, on the mesh
-//! it was computed on, and how a saved content is checked before it is trusted.
+//! The film content of the mass-conserving model: the film fraction of every cell of the mesh
+//! fixed in the bearing, and how a saved content is checked before it is trusted.
 //!
-//! The content of cell (k, j) is θ_kj ∫ h dθ over the cell's θ span, with h taken at the stored
-//! eccentricity: storing the mesh faces in the bearing frame and e with the fractions lets a
-//! later mesh (turned with the line of centres, regraded with ε) take the content over exactly.
+//! The oil in cell (k, j) is θ_kj ∫ h dθ over the cell, with h taken at the stored
+//! eccentricity (the journal position the content was computed for). The cells never move, so
+//! the content needs no remapping from one step to the next.
 
 use crate::physics::FilmError;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::TAU;
 
-/// Film fractions on the cells of one mesh (cell order k·m + j, m the folded axial count).
+/// Film fractions on the cells of the fixed mesh (cell order k·m + j, m the folded axial
+/// count; cell k spans θ ∈ [2πk/n, 2π(k + 1)/n] from +X).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(super) struct FilmContent {
     /// θ of each cell, in [0, 1].
     pub fraction: Vec<f64>,
-    /// Bearing-frame angles of the n + 1 θ faces the fractions live on [rad], ascending,
-    /// the last 2π beyond the first.
-    pub face_theta_rad: Vec<f64>,
     /// The journal eccentricity the content's h is taken at [m].
     pub eccentricity_m: [f64; 2],
 }
@@ -48,26 +45,9 @@ impl FilmContent {
                 "film fraction {value} at cell {c} is not in [0, 1]"
             )));
         }
-        let faces = &self.face_theta_rad;
-        if faces.len() != n_theta + 1 {
-            return Err(damaged(format!(
-                "{} cell faces for a mesh of {} θ cells",
-                faces.len(),
-                n_theta
-            )));
-        }
-        if faces.iter().any(|f| !f.is_finite()) || faces.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(damaged(
-                "the cell faces are not finite and strictly ascending".to_string(),
-            ));
-        }
-        let span = faces[n_theta] - faces[0];
-        if (span - TAU).abs() > 1e-9 * TAU {
-            return Err(damaged(format!("the cell faces span {span} rad, not 2π")));
-        }
         let [ex, ey] = self.eccentricity_m;
         let eps = ex.hypot(ey) / clearance_m;
-        if eps.is_nan() || eps >= 1.0 {
+        if !(eps < 1.0) {
             return Err(damaged(format!(
                 "eccentricity ({ex}, {ey}) m of the content is not inside the clearance"
             )));

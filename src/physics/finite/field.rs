@@ -2,7 +2,7 @@
 
 use super::assemble::{apply, cell, force, Columns};
 use super::mesh::{AxialMesh, ThetaMesh};
-use super::supply::{self, Layout};
+use super::supply::{self, SupplyCells};
 use crate::physics::{BearingGeometry, FilmOutput};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -22,12 +22,12 @@ pub struct PressureField {
 
 /// The line-of-centres frame of one evaluation: unit vector toward h_min in the bearing frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub(super) struct Direction2 {
+pub(super) struct LineOfCentres {
     pub cos_phi: f64,
     pub sin_phi: f64,
 }
 
-impl Direction2 {
+impl LineOfCentres {
     /// θ (bearing frame, wrapped to [0, 2π)) of the line-of-centres angle ψ.
     pub fn theta(self, psi: f64) -> f64 {
         let theta = (psi + self.sin_phi.atan2(self.cos_phi) + PI).rem_euclid(TAU);
@@ -53,8 +53,8 @@ pub(super) struct State<'a> {
     pub mesh: &'a ThetaMesh,
     pub axial: &'a AxialMesh,
     pub coef: &'a Columns,
-    pub supply: &'a Layout,
-    pub frame: Direction2,
+    pub supply: &'a SupplyCells,
+    pub frame: LineOfCentres,
     pub e: Vector2<f64>,
     pub omega: f64,
     /// p solves A p = b exactly on its free cells and is 0 on the others (Reynolds; not Clip,
@@ -212,7 +212,7 @@ pub(super) fn film_measures(state: &State, fill: impl Fn(usize) -> f64) -> FilmM
 pub(super) fn pressure_field(
     mesh: &ThetaMesh,
     axial: &AxialMesh,
-    frame: Direction2,
+    frame: LineOfCentres,
     p: &[f64],
 ) -> PressureField {
     let n = mesh.n;

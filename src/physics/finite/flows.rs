@@ -22,7 +22,7 @@
 
 use super::assemble::{apply, cell, source, Columns, Frame};
 use super::mesh::{AxialMesh, ThetaMesh};
-use super::supply::Layout;
+use super::supply::SupplyCells;
 
 /// Flows of one solved field [m³/s].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,7 +39,7 @@ pub(super) fn flows(
     axial: &AxialMesh,
     mesh: &ThetaMesh,
     frame: &Frame,
-    layout: &Layout,
+    layout: &SupplyCells,
     p: &[f64],
     ax: &mut Vec<f64>,
 ) -> Flows {

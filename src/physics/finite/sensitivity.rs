@@ -13,12 +13,12 @@
 //! The set is fixed because the force is differentiable except where a cell changes state; the
 //! result is the one-sided derivative on the current set.
 
-use super::assemble::{apply, force, Columns, Direction, Frame};
+use super::assemble::{apply, force, Columns, Frame, Perturbation};
 use super::complementarity::Workspace;
 use super::mesh::{AxialMesh, ThetaMesh};
 use super::modes::AxialModes;
 use super::separable::Rhs;
-use super::supply::{self, Layout};
+use super::supply::{self, SupplyCells};
 
 /// The adjoint fields and buffers for the derivatives.
 #[derive(Debug, Clone, Default)]
@@ -40,7 +40,7 @@ pub(super) struct Solution<'a> {
     /// Clip only: zero dp where the linear solution was clipped.
     pub clipped: bool,
     /// The supply's prescribed cells and cut links (held fixed, like the cavitated set).
-    pub supply: &'a Layout,
+    pub supply: &'a SupplyCells,
 }
 
 impl Adjoint {
@@ -86,7 +86,7 @@ impl Adjoint {
         axial: &AxialMesh,
         frame: &Frame,
         solution: &Solution,
-        direction: Direction,
+        direction: Perturbation,
     ) -> [f64; 2] {
         let cells = solution.linear.len();
         self.dcoef.fill_derivative(mesh, axial, frame, direction);

@@ -610,7 +610,7 @@ pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
 mod tests {
     use super::super::assemble::{apply, source, Frame};
     use super::super::envelope::reference_solve;
-    use super::super::field::Direction2;
+    use super::super::field::LineOfCentres;
     use super::super::mesh::{AxialMesh, ThetaMesh};
     use super::super::supply;
     use super::*;
@@ -642,12 +642,12 @@ mod tests {
                 angle_rad: 0.3,
                 width_rad: 0.35,
             };
-            let dir = Direction2 {
+            let dir = LineOfCentres {
                 cos_phi: 0.6,
                 sin_phi: 0.8,
             };
             arcs.rebuild(&supply, dir);
-            let mut layout = supply::Layout::default();
+            let mut layout = supply::SupplyCells::default();
             supply::impose(&mut layout, &arcs, &theta, axial.dz, &mut coef);
         }
         (coef, axial)

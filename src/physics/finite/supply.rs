@@ -15,8 +15,8 @@
 //! only w_j s (p − p_supply) = 0 with a positive s of the cell's own scale, so the folded system
 //! stays symmetric positive definite and every solver and derivative handles it unchanged.
 
-use super::assemble::{cell, Columns, Direction};
-use super::field::Direction2;
+use super::assemble::{cell, Columns, Perturbation};
+use super::field::LineOfCentres;
 use super::mesh::{AxialMesh, ThetaMesh};
 use crate::physics::Supply;
 use std::f64::consts::{PI, TAU};
@@ -36,14 +36,14 @@ pub(super) struct Arcs {
     /// dψ_arc/dφ: how far the arcs move through the mesh per radian the line of centres
     /// turns. −1 for grooves fixed in the bearing on a mesh that turns with the line of
     /// centres, 0 for the max-film line; the tangential stiffness adds this times
-    /// ∂F/∂(shift) (Direction::SupplyShift). (A mesh fixed in the bearing would swap them.)
+    /// ∂F/∂(shift) (Perturbation::SupplyShift). (A mesh fixed in the bearing would swap them.)
     pub shift_per_turn: f64,
 }
 
 impl Arcs {
     /// Rebuilds the arcs of `supply` for the line of centres `dir` (in place, no allocation
     /// after the first call).
-    pub fn rebuild(&mut self, supply: &Supply, dir: Direction2) {
+    pub fn rebuild(&mut self, supply: &Supply, dir: LineOfCentres) {
         self.arcs.clear();
         self.pressure_pa = supply.pressure_pa();
         self.shift_per_turn = if matches!(supply, Supply::AxialGrooves { .. }) {
@@ -100,26 +100,35 @@ struct Cut {
 
 /// Which cells are prescribed and which links are cut, for the current mesh and arcs.
 #[derive(Debug, Clone, Default)]
-pub(super) struct Layout {
+pub(super) struct SupplyCells {
     pub active: bool,
     pub pressure_pa: f64,
     /// Per θ column.
     pub prescribed: Vec<bool>,
     cuts: Vec<Cut>,
+    /// Per θ link (centre k to k + 1): whether it is cut.
+    cut_link: Vec<bool>,
 }
 
-impl Layout {
+impl SupplyCells {
     /// Whether θ column k is held at the supply pressure.
     #[inline]
     pub fn is_prescribed(&self, k: usize) -> bool {
         self.active && self.prescribed[k]
+    }
+
+    /// Whether the θ link from centre k to k + 1 is cut (a supply edge lies on it, or one
+    /// of its ends is prescribed).
+    #[inline]
+    pub fn is_cut(&self, link: usize) -> bool {
+        self.active && self.cut_link[link]
     }
 }
 
 /// Finds the prescribed columns and cut links of `arcs` on `mesh` and writes the supply terms
 /// into `coef` (already filled without a supply). `dz` is the axial cell height [m].
 pub(super) fn impose(
-    layout: &mut Layout,
+    layout: &mut SupplyCells,
     arcs: &Arcs,
     mesh: &ThetaMesh,
     dz: f64,
@@ -131,6 +140,8 @@ pub(super) fn impose(
     layout.prescribed.clear();
     layout.prescribed.resize(n, false);
     layout.cuts.clear();
+    layout.cut_link.clear();
+    layout.cut_link.resize(n, false);
     if !layout.active {
         return;
     }
@@ -164,6 +175,7 @@ pub(super) fn impose(
     }
     coef.supply_pressure_pa = arcs.pressure_pa;
     for cut in &layout.cuts {
+        layout.cut_link[cut.link] = true;
         let gap = mesh.gap(cut.link);
         if let Some(delta) = cut.left {
             coef.supply[cut.link] += cut.g * gap / delta;
@@ -186,9 +198,9 @@ pub(super) fn impose(
 /// into those of the supplied system of `layout`, with the cut links and prescribed cells held
 /// fixed (the one-sided derivative, as for the cavitated set).
 pub(super) fn impose_derivative(
-    layout: &Layout,
+    layout: &SupplyCells,
     mesh: &ThetaMesh,
-    direction: Direction,
+    direction: Perturbation,
     dcoef: &mut Columns,
 ) {
     if !layout.active {
@@ -196,8 +208,8 @@ pub(super) fn impose_derivative(
     }
     let n = mesh.n;
     dcoef.supply_pressure_pa = layout.pressure_pa;
-    let moving_mesh = direction == Direction::Radial;
-    let edge_rate = if direction == Direction::SupplyShift {
+    let moving_mesh = direction == Perturbation::Radial;
+    let edge_rate = if direction == Perturbation::SupplyShift {
         1.0
     } else {
         0.0
@@ -238,7 +250,7 @@ pub(super) fn impose_derivative(
 /// w s (p − p_supply)², not the w s p² that A holds, and a prescribed column's own w s p² is
 /// no flow at all (the groove's dissipation is not the film's).
 pub(super) fn energy_correction(
-    layout: &Layout,
+    layout: &SupplyCells,
     coef: &Columns,
     axial: &AxialMesh,
     p: &[f64],

@@ -8,10 +8,10 @@
 //! the trigonometric polynomial sin γ (1 − ε cos γ)² / (1 − ε²)^{5/2}, and the long-bearing one
 //! is as tame, so a fixed number of γ cells resolves the peak about equally well at every ε.
 
-use crate::physics::{BearingGeometry, FiniteMesh, FiniteOptions};
+use crate::physics::{BearingGeometry, Cavitation, FiniteMesh, FiniteOptions};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Layout {
+pub(super) struct MeshLayout {
     pub n_theta: usize,
     pub n_z: usize,
     /// θ grading toward h_min (see `ThetaMesh::rebuild`); 0 = uniform.
@@ -24,8 +24,27 @@ pub(super) struct Layout {
     pub fixed_in_bearing: bool,
 }
 
-impl Layout {
+impl MeshLayout {
+    /// The layout of `options`; `MassConserving` always gets uniform θ cells fixed in the
+    /// bearing (its film content lives on the cells, which must not move).
     pub fn new(options: &FiniteOptions, geometry: &BearingGeometry) -> Self {
+        let layout = Self::turning_or_fixed(options, geometry);
+        if options.cavitation != Cavitation::MassConserving {
+            return layout;
+        }
+        let n_theta = match options.mesh {
+            FiniteMesh::Adaptive => fixed_theta_count(options.accuracy),
+            FiniteMesh::Uniform | FiniteMesh::Paper => layout.n_theta,
+        };
+        Self {
+            n_theta,
+            theta_grading: 0.0,
+            fixed_in_bearing: true,
+            ..layout
+        }
+    }
+
+    fn turning_or_fixed(options: &FiniteOptions, geometry: &BearingGeometry) -> Self {
         match options.mesh {
             FiniteMesh::Uniform => Self {
                 n_theta: options.n_theta,
@@ -59,11 +78,21 @@ const THETA_ERROR: f64 = 9.2;
 /// θ grading of the adaptive mesh: the Sommerfeld angles of 0.95 ε (1 would leave a single
 /// cell over most of the divergent film at ε = 0.99; 0.95 measured best).
 const THETA_GRADING: f64 = 0.95;
+/// θ error ≈ FIXED_THETA_ERROR / n_theta² of the uniform mesh fixed in the bearing (the
+/// mass-conserving film's), measured over ε 0.3 … 0.9 against the converged `reynolds` answer
+/// (tests/finite_mass_conserving.rs, `fixed_mesh_accuracy`).
+const FIXED_THETA_ERROR: f64 = 40.0;
+
+/// The θ count of the fixed uniform mesh for `accuracy`.
+fn fixed_theta_count(accuracy: f64) -> usize {
+    ((FIXED_THETA_ERROR / (SHARE * accuracy)).sqrt().ceil() as usize).clamp(16, MAX_CELLS)
+}
+
 /// Bound on either adaptive count (far above what the accepted accuracies ask for).
 const MAX_CELLS: usize = 1024;
 
 /// The adaptive cell counts and gradings (tests/finite_accuracy.rs checks the errors they give).
-fn adaptive(accuracy: f64, l_over_d: f64) -> Layout {
+fn adaptive(accuracy: f64, l_over_d: f64) -> MeshLayout {
     // Axial error ≈ z_error / n_z²: measured 0.38 (L/D 0.1), 1.15 (0.25), 1.74 (0.5),
     // 1.7 (1), 2.0 (2) with the grading below; this fit bounds it.
     // (Written so that no L/D, however extreme, overflows.)
@@ -75,7 +104,7 @@ fn adaptive(accuracy: f64, l_over_d: f64) -> Layout {
     let count = |error: f64, min: usize| {
         ((error / (SHARE * accuracy)).sqrt().ceil() as usize).clamp(min, MAX_CELLS)
     };
-    Layout {
+    MeshLayout {
         n_theta: count(THETA_ERROR, 16),
         n_z: count(z_error, 6),
         theta_grading: THETA_GRADING,

@@ -1,4 +1,5 @@
-//! [`Film`]: the closed set of film models, chosen at run time from a [`FilmSpec`].
+//! [`Film`]: the closed set of film models, one chosen at run time from a [`FilmSpec`] and
+//! every call dispatched to it.
 
 use super::{
     BearingGeometry, Dynamic, FilmCoefficients, FilmError, FilmModel, FilmOutput, FilmSpec, Finite,

@@ -1,0 +1,381 @@
+//! The mass-conserving (JFO, Elrod–Adams) film: one implicit time step of the film content.
+//!
+//! Every cell carries a pressure p ≥ 0 and a film fraction 0 ≤ θ ≤ 1 with p (1 − θ) = 0. On
+//! the mesh fixed in the bearing (cell k is always the same piece of the bearing, so its
+//! content never has to be remapped) the balance of cell (k, j), in the units of the Reynolds
+//! rows (assemble.rs), is
+//!
+//!   (A p)_kj − b_end − b_supply + w_j [F_k+1 θ_up(k+1) − F_k θ_up(k)]
+//!       + w_j S (θ_kj H_k(e¹) − θ⁰_kj H_k(e⁰)) = 0,
+//!
+//! with F_f = 6μω Δz h(face f) the Couette flux per unit film fraction, θ_up the fraction of the
+//! cell upstream of the face (by the sign of ω; 1 across a supply edge, where the supply fills
+//! the film), S = 12μΔz/Δt and H_k(e) = ∫ h dθ over the cell at eccentricity e. With θ ≡ 1 and
+//! e¹ = e⁰ + vΔt the Couette and storage terms are exactly the Reynolds source (h is linear in
+//! e), so a full film is the Reynolds film. The ends see `ambient_pressure_pa` through the
+//! wall conductance (b_end = d_k t_j p_a), the supply through its cut links (supply.rs).
+//!
+//! The complementarity problem is solved by a primal–dual active set on the mixed unknowns
+//! (p in full cells, θ in cavitated ones), warm-started from the last step's set: each
+//! iteration solves the linear system of the current set (a block-cyclic-tridiagonal system
+//! in θ, cyclic_block.rs), moves full cells with p < 0 to the cavity and cavitated cells with
+//! θ > 1 back to the full film.
+
+use super::assemble::{cell, Frame};
+use super::content::FilmContent;
+use super::cyclic_block::CyclicBlockTridiagonal;
+use super::Finite;
+use crate::physics::{FilmError, Kinematics};
+use nalgebra::Vector2;
+use std::f64::consts::TAU;
+
+/// A cavitated cell whose film fraction exceeds 1 by more than this joins the full film.
+const FRACTION_TOLERANCE: f64 = 1e-12;
+
+/// What one mass-conserving step did, for exact bookkeeping of the oil [m³, m³/s].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmStep {
+    pub step_s: f64,
+    /// Oil in the clearance before the step (the stored content at its own eccentricity) and
+    /// after it (the new content at e + vΔt).
+    pub volume_before_m3: f64,
+    pub volume_after_m3: f64,
+    /// Net flow out through both ends, and in through the supply, over the step.
+    pub side_flow_m3_s: f64,
+    pub supply_flow_m3_s: f64,
+    /// Linear solves of the active-set method.
+    pub iterations: usize,
+}
+
+/// Buffers of the mass-conserving step.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Workspace {
+    system: CyclicBlockTridiagonal,
+    /// Per cell: cavitated (unknown θ, p = 0) in the current active set.
+    cavitated: Vec<bool>,
+    /// Solution of the linear system: p on full cells, θ on cavitated ones.
+    unknown: Vec<f64>,
+    /// (sin, cos) of the bearing-frame face angles 2πk/n, k = 0..=n.
+    faces: Vec<(f64, f64)>,
+    h_before: Vec<f64>,
+    h_after: Vec<f64>,
+}
+
+impl Workspace {
+    fn faces(&mut self, n: usize) -> &[(f64, f64)] {
+        if self.faces.len() != n + 1 {
+            self.faces = (0..=n)
+                .map(|k| (TAU * k as f64 / n as f64).sin_cos())
+                .collect();
+            // Exactly periodic.
+            self.faces[n] = self.faces[0];
+        }
+        &self.faces
+    }
+}
+
+/// ∫ h dθ over each cell of the fixed mesh at eccentricity e (h = c − e_x cos θ − e_y sin θ).
+fn cell_integrals(faces: &[(f64, f64)], clearance_m: f64, e: [f64; 2], out: &mut Vec<f64>) {
+    let n = faces.len() - 1;
+    let width = TAU / n as f64;
+    out.clear();
+    out.extend(faces.windows(2).map(|w| {
+        let ((s0, c0), (s1, c1)) = (w[0], w[1]);
+        clearance_m * width - e[0] * (s1 - s0) + e[1] * (c1 - c0)
+    }));
+}
+
+impl Finite {
+    /// The stored content, or `initial_fill` everywhere at eccentricity `e`.
+    pub(super) fn content_or_initial(&self, e: Vector2<f64>) -> FilmContent {
+        self.content.clone().unwrap_or_else(|| FilmContent {
+            fraction: vec![self.options.initial_fill; self.inner.pressure.len()],
+            eccentricity_m: [e.x, e.y],
+        })
+    }
+
+    /// The bookkeeping of the last successful `advance` (None before the first, after a
+    /// failure or a reset).
+    pub fn last_film_step(&self) -> Option<FilmStep> {
+        self.inner.last_step
+    }
+
+    /// Oil volume of a content: 2 R Δz Σ w_j θ_kj H_k(e_content).
+    pub(super) fn content_volume(&mut self, content: &FilmContent) -> f64 {
+        let n = self.inner.layout.n_theta;
+        let m = self.inner.axial.m;
+        let c = self.geometry.clearance_m;
+        let mc = &mut self.inner.mc;
+        mc.faces(n);
+        cell_integrals(&mc.faces, c, content.eccentricity_m, &mut mc.h_before);
+        let mut volume = 0.0;
+        for (k, h) in mc.h_before.iter().enumerate() {
+            let column: f64 = (0..m)
+                .map(|j| self.inner.axial.weight[j] * content.fraction[cell(k, j, m)])
+                .sum();
+            volume += h * column;
+        }
+        2.0 * self.inner.axial.dz * self.geometry.radius_m() * volume
+    }
+
+    /// One implicit Euler step of the film content from the inputs at t to t + `step_s`.
+    pub(super) fn advance_film(
+        &mut self,
+        kinematics: &Kinematics,
+        step_s: f64,
+    ) -> Result<(), FilmError> {
+        self.inner.last_step = None;
+        if !(step_s.is_finite() && step_s > 0.0) {
+            return Err(FilmError::InvalidParameter {
+                name: "step",
+                value: step_s,
+                reason: "the communication step must be finite and > 0",
+            });
+        }
+        kinematics.validate(&self.geometry)?;
+        let before = self.content_or_initial(kinematics.eccentricity_m);
+        let after_e = kinematics.eccentricity_m + kinematics.velocity_m_s * step_s;
+        let target = Kinematics {
+            eccentricity_m: after_e,
+            ..*kinematics
+        };
+        // e + vΔt must stay inside the clearance too.
+        let (dir, frame) = self.frame_of(&target)?;
+        self.prepare_operator(dir, &frame);
+        let volume_before = self.content_volume(&before);
+        let result = self.solve_step(&frame, &before, [after_e.x, after_e.y], step_s);
+        let (fractions, flows, iterations) = match result {
+            Ok(r) => r,
+            Err(error) => {
+                self.reset_warm_start();
+                self.last = None;
+                return Err(error);
+            }
+        };
+        let after = FilmContent {
+            fraction: fractions,
+            eccentricity_m: [after_e.x, after_e.y],
+        };
+        let volume_after = self.content_volume(&after);
+        self.content = Some(after);
+        self.inner.last_step = Some(FilmStep {
+            step_s,
+            volume_before_m3: volume_before,
+            volume_after_m3: volume_after,
+            side_flow_m3_s: flows[0],
+            supply_flow_m3_s: flows[1],
+            iterations,
+        });
+        Ok(())
+    }
+
+    /// The active-set solve of one step on the operator prepared at e¹ = `after_e`.
+    /// Returns the new fractions, [side, supply] flows [m³/s] and the number of solves.
+    fn solve_step(
+        &mut self,
+        frame: &Frame,
+        before: &FilmContent,
+        after_e: [f64; 2],
+        step_s: f64,
+    ) -> Result<(Vec<f64>, [f64; 2], usize), FilmError> {
+        let inner = &mut *self.inner;
+        let (n, m) = (inner.theta.n, inner.axial.m);
+        let cells = n * m;
+        let c = self.geometry.clearance_m;
+        let mu = frame.viscosity_pa_s;
+        let dz = inner.axial.dz;
+        let ambient = self.options.ambient_pressure_pa;
+        let tolerance = self.options.tolerance;
+        let mc = &mut inner.mc;
+        mc.faces(n);
+        cell_integrals(&mc.faces, c, before.eccentricity_m, &mut mc.h_before);
+        cell_integrals(&mc.faces, c, after_e, &mut mc.h_after);
+        let coef = &inner.coef;
+        let axial = &inner.axial;
+        let mesh = &inner.theta;
+        let supply = &inner.supply;
+        let storage = 12.0 * mu * dz / step_s;
+        let couette_scale = 6.0 * mu * frame.omega * dz;
+        let forward = frame.omega >= 0.0;
+        // Couette flux per unit fraction through face f: 6μωΔz (c + e_r cos ψ_f).
+        let flux = |f: usize| couette_scale * (c + frame.e_r * mesh.cos_face[f]);
+        let prev = |k: usize| if k == 0 { n - 1 } else { k - 1 };
+        let next = |k: usize| if k + 1 == n { 0 } else { k + 1 };
+        // The film reaching column k through its inflow face is refilled by the supply (a cut
+        // link or a prescribed neighbour lies across it); likewise what leaves through its
+        // outflow face goes into the supply.
+        let fed_inflow = |k: usize| {
+            if forward {
+                supply.is_cut(prev(k)) || supply.is_prescribed(prev(k))
+            } else {
+                supply.is_cut(k) || supply.is_prescribed(next(k))
+            }
+        };
+        let fed_outflow = |k: usize| {
+            if forward {
+                supply.is_cut(k) || supply.is_prescribed(next(k))
+            } else {
+                supply.is_cut(prev(k)) || supply.is_prescribed(prev(k))
+            }
+        };
+        mc.cavitated.clear();
+        mc.cavitated.extend((0..cells).map(|cl| {
+            !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0
+        }));
+        mc.unknown.resize(cells, 0.0);
+        let max_solves = cells + 10;
+        for solve in 1..=max_solves {
+            let cav = &mc.cavitated;
+            mc.system.reset(n, m);
+            let system = &mut mc.system;
+            let rhs = &mut mc.unknown;
+            for k in 0..n {
+                let (g_next, g_prev) = (coef.g[k], coef.g[prev(k)]);
+                let s = coef.supply[k];
+                let d = coef.d[k];
+                let block = &mut system.diag[k * m * m..(k + 1) * m * m];
+                if supply.is_prescribed(k) {
+                    for j in 0..m {
+                        let w = axial.weight[j];
+                        block[j * m + j] = w * s;
+                        rhs[cell(k, j, m)] = w * s * coef.supply_pressure_pa;
+                    }
+                    continue;
+                }
+                let (inflow_fed, outflow_face, inflow_face) = if forward {
+                    (fed_inflow(k), k + 1, k)
+                } else {
+                    (fed_inflow(k), k, k + 1)
+                };
+                let (f_out, f_in) = (flux(outflow_face).abs(), flux(inflow_face).abs());
+                let upstream = if forward { prev(k) } else { next(k) };
+                for j in 0..m {
+                    let here = cell(k, j, m);
+                    let w = axial.weight[j];
+                    let mut b = w * s * coef.supply_pressure_pa + d * axial.row_sum[j] * ambient;
+                    // θ of the cell and of its upstream neighbour: known (1 in full cells and
+                    // across a supply edge) or unknown (cavitated).
+                    let own_known = if cav[here] { 0.0 } else { 1.0 };
+                    let up_cavitated = !inflow_fed && cav[cell(upstream, j, m)];
+                    let up_known = if up_cavitated { 0.0 } else { 1.0 };
+                    // Couette net outflow of the known fractions, written as the Reynolds
+                    // source is (no cancellation against c when both are full).
+                    let (a, bb) = if forward {
+                        (own_known, up_known)
+                    } else {
+                        (up_known, own_known)
+                    };
+                    let couette_known = couette_scale
+                        * (c * (a - bb)
+                            + frame.e_r * (mesh.cos_face[k + 1] * a - mesh.cos_face[k] * bb));
+                    b -= w * couette_known;
+                    b += w * storage * before.fraction[here] * mc.h_before[k];
+                    // Neighbour coefficients: the neighbour's p if it is full, its θ (as the
+                    // upstream cell) if it is cavitated.
+                    let theta_coupling = |neighbour: usize| {
+                        if cav[cell(neighbour, j, m)] {
+                            if neighbour == upstream && up_cavitated {
+                                -w * f_in
+                            } else {
+                                0.0
+                            }
+                        } else {
+                            f64::NAN
+                        }
+                    };
+                    let lower = theta_coupling(prev(k));
+                    system.lower[here] = if lower.is_nan() { -w * g_prev } else { lower };
+                    let upper = theta_coupling(next(k));
+                    system.upper[here] = if upper.is_nan() { -w * g_next } else { upper };
+                    if cav[here] {
+                        block[j * m + j] = w * (f_out + storage * mc.h_after[k]);
+                    } else {
+                        block[j * m + j] = w * (g_next + g_prev + s) + d * axial.diag[j];
+                        b -= w * storage * mc.h_after[k];
+                    }
+                    // Axial couplings to full neighbours in the column.
+                    if j + 1 < m && !cav[cell(k, j + 1, m)] {
+                        block[j * m + j + 1] = d * axial.off[j];
+                    }
+                    if j > 0 && !cav[cell(k, j - 1, m)] {
+                        block[j * m + j - 1] = d * axial.off[j - 1];
+                    }
+                    rhs[here] = b;
+                }
+            }
+            if !system.solve(rhs) {
+                return Err(FilmError::NotConverged {
+                    solver: "mass-conserving film (singular or non-finite step system)",
+                    iterations: solve,
+                    residual: f64::INFINITY,
+                });
+            }
+            let p_scale = (0..cells)
+                .filter(|&cl| !mc.cavitated[cl])
+                .fold(0.0_f64, |a, cl| a.max(mc.unknown[cl].abs()));
+            let mut changed = false;
+            for cl in 0..cells {
+                if supply.is_prescribed(cl / m) {
+                    continue;
+                }
+                let x = mc.unknown[cl];
+                if mc.cavitated[cl] && x > 1.0 + FRACTION_TOLERANCE {
+                    mc.cavitated[cl] = false;
+                    changed = true;
+                } else if !mc.cavitated[cl] && x < -tolerance * p_scale {
+                    mc.cavitated[cl] = true;
+                    changed = true;
+                }
+            }
+            if changed {
+                continue;
+            }
+            // Converged: the pressure (0 in the cavity) and the new fractions.
+            let mut fraction = vec![1.0; cells];
+            for cl in 0..cells {
+                let x = mc.unknown[cl];
+                if mc.cavitated[cl] {
+                    inner.pressure[cl] = 0.0;
+                    fraction[cl] = x.clamp(0.0, 1.0);
+                } else {
+                    inner.pressure[cl] = x;
+                }
+            }
+            let p = &mc.unknown;
+            let pressure_of = |cl: usize| if mc.cavitated[cl] { 0.0 } else { p[cl] };
+            // Flows in the units of the rows, then m³/s (folded half → whole film).
+            let (mut side, mut fed) = (0.0, 0.0);
+            for k in 0..n {
+                let prescribed = supply.is_prescribed(k);
+                let (outflow_face, inflow_face) = if forward { (k + 1, k) } else { (k, k + 1) };
+                for j in 0..m {
+                    let here = cell(k, j, m);
+                    let w = axial.weight[j];
+                    if prescribed {
+                        // The supply keeps a prescribed cell full as its h changes.
+                        fed += w
+                            * storage
+                            * (mc.h_after[k] - before.fraction[here] * mc.h_before[k]);
+                        continue;
+                    }
+                    side += coef.d[k] * axial.row_sum[j] * (pressure_of(here) - ambient);
+                    fed += w * coef.supply[k] * (coef.supply_pressure_pa - pressure_of(here));
+                    if fed_inflow(k) {
+                        fed += w * flux(inflow_face).abs();
+                    }
+                    if fed_outflow(k) {
+                        let own = if mc.cavitated[here] { p[here] } else { 1.0 };
+                        fed -= w * flux(outflow_face).abs() * own;
+                    }
+                }
+            }
+            let scale = 2.0 * frame.radius_m / (12.0 * mu);
+            return Ok((fraction, [scale * side, scale * fed], solve));
+        }
+        Err(FilmError::NotConverged {
+            solver: "primal-dual active set (mass-conserving film)",
+            iterations: max_solves,
+            residual: f64::NAN,
+        })
+    }
+}
