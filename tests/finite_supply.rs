@@ -526,3 +526,29 @@ fn force_has_no_jumps_along_a_slow_rotation() {
         );
     }
 }
+
+/// On the mesh fixed in the bearing (faces at 2πk/n) turning the grooves and the journal
+/// together by a whole number of cells maps the discrete problem onto itself, so the force
+/// must turn with them to round-off: F(α + δ, φ + δ) = R(δ) F(α, φ). Every line of centres
+/// around the circle is visited, those near φ = π too, where the mesh starts a whole turn
+/// below the grooves' angles.
+#[test]
+fn fixed_mesh_force_turns_with_the_grooves() {
+    let g = BearingGeometry::paper(0.5);
+    let n = 48;
+    for cavitation in [Cavitation::Reynolds, Cavitation::Clip] {
+        let o = |angle: f64| FiniteOptions {
+            mesh: FiniteMesh::Paper,
+            ..options(n, 8, cavitation, grooves(1e5, 1, angle))
+        };
+        let reference = evaluate(g, o(0.0), &at(&g, 0.6, 0.3, [0.0, 0.0], 250.0)).force_n;
+        for i in 1..n {
+            let delta = TAU * i as f64 / n as f64;
+            let f = evaluate(g, o(delta), &at(&g, 0.6, 0.3 + delta, [0.0, 0.0], 250.0)).force_n;
+            let turned = Matrix2::new(delta.cos(), -delta.sin(), delta.sin(), delta.cos())
+                * reference;
+            let error = (f - turned).norm() / reference.norm();
+            assert!(error < 1e-9, "{cavitation:?}, turned by {i} cells: error {error:e}");
+        }
+    }
+}

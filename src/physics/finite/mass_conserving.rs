@@ -94,6 +94,13 @@ impl Finite {
         })
     }
 
+    /// The film fraction θ of every cell (None before the first step, after a reset and for
+    /// every other cavitation option). Cell order k·m + j: k the θ cell spanning
+    /// [2πk/n, 2π(k + 1)/n] from +X, j the folded axial row (0 at an end, m = ⌈n_z/2⌉).
+    pub fn film_fractions(&self) -> Option<&[f64]> {
+        self.content.as_ref().map(|content| content.fraction.as_slice())
+    }
+
     /// The bookkeeping of the last successful `advance` (None before the first, after a
     /// failure or a reset).
     pub fn last_film_step(&self) -> Option<FilmStep> {
