@@ -88,19 +88,19 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="D" valueReference="1" description="Journal diameter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.02"/>
+      <Real unit="m" min="2.2250738585072014e-308" start="0.02"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="L" valueReference="2" description="Bearing length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.01"/>
+      <Real unit="m" min="2.2250738585072014e-308" start="0.01"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="c" valueReference="3" description="Radial clearance" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="2e-5"/>
+      <Real unit="m" min="2.2250738585072014e-308" start="2e-5"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="mu" valueReference="4" description="Dynamic viscosity of the lubricant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa.s" start="0.0117"/>
+      <Real unit="Pa.s" min="2.2250738585072014e-308" start="0.0117"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="model" valueReference="5" description="Film-force model" causality="parameter" variability="fixed" initial="exact">
@@ -112,15 +112,15 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="quadrature_points" valueReference="7" description="Points of the rectangle rule (quadrature = rectangle)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="100"/>
+      <Integer min="1" max="100000" start="100"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="n_theta" valueReference="8" description="Finite model, mesh = uniform or paper: cells around the circumference" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="30"/>
+      <Integer min="4" start="30"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="n_z" valueReference="9" description="Finite model, mesh = uniform or paper: cells along the axis" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="30"/>
+      <Integer min="4" max="2048" start="30"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="cavitation" valueReference="10" description="Finite model: cavitation treatment" causality="parameter" variability="fixed" initial="exact">
@@ -132,7 +132,7 @@
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="accuracy" valueReference="12" description="Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.01"/>
+      <Real min="0.0001" max="0.1" start="0.01"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="supply" valueReference="13" description="Finite model: oil supply (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
@@ -140,11 +140,11 @@
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="supply_pressure" valueReference="14" description="Finite model: gauge pressure of the oil supply, &gt;= 0 (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" start="0.0"/>
+      <Real unit="Pa" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="groove_count" valueReference="15" description="Finite model, supply = axial_grooves: number of equally spaced grooves, 1..8 (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="2"/>
+      <Integer min="1" max="8" start="2"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="groove_angle" valueReference="16" description="Finite model, supply = axial_grooves: centre of the first groove, counter-clockwise from +X (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
@@ -152,27 +152,27 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="groove_width" valueReference="17" description="Finite model, supply = axial_grooves: angular width of each groove, &gt; 0, grooves may not overlap (ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.3490658503988659"/>
+      <Real unit="rad" min="2.2250738585072014e-308" start="0.3490658503988659"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="e_x" valueReference="20" description="Journal centre minus bearing centre, X (bearing frame)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" nominal="2e-5" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="e_y" valueReference="21" description="Journal centre minus bearing centre, Y (bearing frame)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" nominal="2e-5" start="0.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="v_x" valueReference="22" description="de_x/dt" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" nominal="0.005" start="0.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="v_y" valueReference="23" description="de_y/dt" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" nominal="0.005" start="0.0"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="omega" valueReference="24" description="Journal angular velocity relative to the bearing, counter-clockwise positive" causality="input" variability="continuous">
-      <Real unit="rad/s" start="0.0"/>
+      <Real unit="rad/s" nominal="250.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="F_x" valueReference="40" description="Force of the film on the journal, X" causality="output" variability="continuous" initial="calculated">

@@ -70,39 +70,39 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="crank_length" valueReference="1" description="Crank length r" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0508"/>
+      <Real unit="m" min="2.2250738585072014e-308" start="0.0508"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="rod_length" valueReference="2" description="Connecting-rod length l" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.2032"/>
+      <Real unit="m" min="2.2250738585072014e-308" start="0.2032"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="rod_com" valueReference="3" description="Rod centre of mass from the crank pin" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0508"/>
+      <Real unit="m" min="0.0" start="0.0508"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="crank_inertia" valueReference="4" description="Crank inertia about the pivot" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.006"/>
+      <Real unit="kg.m2" min="2.2250738585072014e-308" start="0.006"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="rod_inertia" valueReference="5" description="Rod inertia about its centre of mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="0.01"/>
+      <Real unit="kg.m2" min="2.2250738585072014e-308" start="0.01"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="crank_mass" valueReference="6" description="Crank mass (centre of mass at the pivot)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.8"/>
+      <Real unit="kg" min="2.2250738585072014e-308" start="0.8"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="rod_mass" valueReference="7" description="Connecting-rod mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="1.36"/>
+      <Real unit="kg" min="2.2250738585072014e-308" start="1.36"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="slider_mass" valueReference="8" description="Slider mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.91"/>
+      <Real unit="kg" min="2.2250738585072014e-308" start="0.91"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="g" valueReference="9" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="gravity_direction" valueReference="10" description="Direction of gravity" causality="parameter" variability="fixed" initial="exact">
@@ -118,11 +118,11 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tolerance" valueReference="13" description="Relative tolerance of the internal stiff integrator (a tolerance given to fmi2SetupExperiment with toleranceDefined replaces it)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-8"/>
+      <Real min="2.2250738585072014e-308" start="1e-8"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="clearance" valueReference="14" description="Radial clearance of the pin joint (set it to the bearing&apos;s c): the scale of the integrator&apos;s absolute tolerances, tolerance*clearance on e and tolerance*clearance*max(|crank_speed_0|, 1 rad/s) on v" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="2e-5"/>
+      <Real unit="m" min="2.2250738585072014e-308" start="2e-5"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="F_x" valueReference="20" description="Force of the film on the journal (rod), X, at the step&apos;s start" causality="input" variability="continuous">

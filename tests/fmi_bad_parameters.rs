@@ -135,7 +135,7 @@ fn journal_bearing_refuses_out_of_range_parameters() {
     for (name, values) in [
         ("model", [0, 5, -1]),
         ("quadrature", [0, 3, i32::MAX]),
-        ("cavitation", [0, 3, i32::MIN]),
+        ("cavitation", [0, 4, i32::MIN]),
         ("mesh", [0, 4, -1]),
     ] {
         for value in values {
@@ -266,4 +266,49 @@ fn journal_bearing_refuses_bad_supply_parameters() {
             ("groove_angle", Real(-12.0)),
         ],
     );
+}
+
+/// The mass-conserving options: ambient_pressure >= 0 and finite, initial_fill in [0, 1]
+/// (checked whatever model is selected), and cavitation = mass_conserving only with the
+/// finite model, whose cells carry the film content the short-bearing closed forms have not.
+#[test]
+fn journal_bearing_refuses_bad_mass_conserving_parameters() {
+    let Some([bearing, _]) = raw_fmus() else {
+        return;
+    };
+    for model in 1..=4 {
+        let model = ("model", Int(model));
+        for value in [-1.0, -1e-300, f64::NAN, f64::INFINITY] {
+            assert_refused(
+                &bearing,
+                &[model, ("ambient_pressure", Real(value))],
+                "must be finite and >= 0",
+            );
+        }
+        for value in [-0.01, 1.0 + 1e-12, 2.0, f64::NAN, f64::INFINITY] {
+            assert_refused(
+                &bearing,
+                &[model, ("initial_fill", Real(value))],
+                "must be in [0, 1]",
+            );
+        }
+    }
+    for model in 1..=3 {
+        assert_refused(
+            &bearing,
+            &[("model", Int(model)), ("cavitation", Int(3))],
+            "mass_conserving needs model = finite",
+        );
+    }
+    for fill in [0.0, 1.0] {
+        assert_accepted(
+            &bearing,
+            &[
+                ("model", Int(4)),
+                ("cavitation", Int(3)),
+                ("ambient_pressure", Real(1e5)),
+                ("initial_fill", Real(fill)),
+            ],
+        );
+    }
 }

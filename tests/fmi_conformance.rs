@@ -194,16 +194,82 @@ fn bearing_outputs_stay_readable_after_a_discard_with_their_last_valid_values() 
     // The discarded step started at 1e-4 s and commits nothing: that is the last good time.
     let after = s.checker_post_discard(1e-4);
     assert_eq!(after, valid, "the last valid values, bit for bit");
+    assert_warned_last_accepted(&s);
+    let status = unsafe { s.fmu.lib.fmi2Terminate(s.c) };
+    s.ok(status, "fmi2Terminate after a discard");
+    assert!(s.messages(fmi2Status_fmi2Error).is_empty());
+}
+
+/// The reads after a discard said why their values are not those of the inputs last set.
+fn assert_warned_last_accepted(s: &Session) {
     let warnings = s.messages(fmi2Status_fmi2Warning);
     assert!(
         warnings
             .iter()
-            .any(|m| m.contains("F_x") && m.contains("last valid value")),
-        "each substituted output is named in a warning: {warnings:?}"
+            .any(|m| m.contains("fmi2GetReal") && m.contains("last accepted point")),
+        "the substituted outputs are explained in a warning: {warnings:?}"
     );
-    let status = unsafe { s.fmu.lib.fmi2Terminate(s.c) };
-    s.ok(status, "fmi2Terminate after a discard");
-    assert!(s.messages(fmi2Status_fmi2Error).is_empty());
+}
+
+/// Gümbel's closed form (the paper's Eqs. 10–11 with ε̇ = φ̇ = 0), which the dynamic model
+/// reduces to in steady rotation: F_r = −k 2ε²ω/(1 − ε²)², F_t = k π ε ω/(2 (1 − ε²)^{3/2}),
+/// k = μ R L³/(2 c²). With e along +X the line of centres is +X, so (F_x, F_y) = (F_r, F_t).
+fn gumbel_force_n(eps: f64, omega_rad_s: f64) -> [f64; 2] {
+    // The FMU's default bearing (docs/fmus.md): D = 20 mm, L = 10 mm, c = 20 µm, μ = 0.0117.
+    let (radius_m, length_m, clearance_m, mu_pa_s) = (0.010, 0.010, 20e-6, 0.0117);
+    let k = mu_pa_s * radius_m * length_m.powi(3) / (2.0 * clearance_m * clearance_m);
+    let s = 1.0 - eps * eps;
+    [
+        -k * 2.0 * eps * eps * omega_rad_s / (s * s),
+        k * std::f64::consts::PI * eps * omega_rad_s / (2.0 * s.powf(1.5)),
+    ]
+}
+
+/// No output read before the discard: the outputs afterwards are still those of the last
+/// accepted point (e_x = 0.5 c, omega = 250), not of the collapsed inputs, with fmi2Warning;
+/// the status queries and fmi2Terminate answer fmi2OK.
+#[test]
+fn bearing_outputs_after_a_discard_are_those_of_the_last_accepted_point_unread_before() {
+    let Some(s) = Session::new(FMU, 0.0, None) else {
+        return;
+    };
+    s.exit_init();
+    let c_m = 20e-6;
+    s.set("e_x", 0.5 * c_m);
+    s.set("omega", 250.0);
+    assert_eq!(s.step(0.0, 1e-4), fmi2Status_fmi2OK);
+    s.set("e_x", 1.05 * c_m);
+    assert_eq!(status_name(s.step(1e-4, 1e-4)), "fmi2Discard");
+
+    let after = s.checker_post_discard(1e-4);
+    assert_warned_last_accepted(&s);
+    let names = s.variables("output");
+    let output = |name: &str| after[names.iter().position(|v| v.0 == name).unwrap()];
+    let [f_x, f_y] = gumbel_force_n(0.5, 250.0);
+    // The closed form and the model's exact integrals agree to round-off.
+    assert!((output("F_x") - f_x).abs() < 1e-9 * f_x.abs(), "F_x {} vs {f_x}", output("F_x"));
+    assert!((output("F_y") - f_y).abs() < 1e-9 * f_y.abs(), "F_y {} vs {f_y}", output("F_y"));
+    assert_eq!(output("eps"), 0.5);
+    // The inputs read back are the accepted ones too.
+    let (_, e_x) = s.get_all(&[s.vr("e_x")]);
+    assert_eq!(e_x[0], 0.5 * c_m);
+
+    // Every output equals that of a second instance evaluated at the accepted point.
+    let reference = Session::new(FMU, 0.0, None).unwrap();
+    reference.exit_init();
+    reference.set("e_x", 0.5 * c_m);
+    reference.set("omega", 250.0);
+    let vrs: Vec<u32> = names.iter().map(|v| v.1).collect();
+    let (status, expected) = reference.get_all(&vrs);
+    reference.ok(status, "reference outputs");
+    assert_eq!(after, expected, "bit for bit");
+
+    s.ok(unsafe { s.fmu.lib.fmi2Terminate(s.c) }, "fmi2Terminate");
+    assert!(
+        s.messages(fmi2Status_fmi2Error).is_empty(),
+        "no call answered fmi2Error: {:?}",
+        s.messages(fmi2Status_fmi2Error)
+    );
 }
 
 #[test]

@@ -125,17 +125,30 @@ fn the_xml_declares_exactly_the_code_table() {
                 .expect("type element");
             let start = attr(element, "start");
             match v.ty {
-                VarType::Real { unit, start: s } => {
+                VarType::Real {
+                    unit,
+                    start: s,
+                    min,
+                    max,
+                    nominal,
+                } => {
                     assert!(element.has_tag_name("Real"), "{}", v.name);
                     assert_eq!(attr(element, "unit"), unit.map(|u| u.name), "{}", v.name);
                     if let Some(u) = unit {
                         assert!(units.contains(&u.name), "unit {} declared", u.name);
                     }
                     assert_eq!(start.map(|s| s.parse::<f64>().unwrap()), s, "{}", v.name);
+                    let real = |name| attr(element, name).map(|s| s.parse::<f64>().unwrap());
+                    assert_eq!(real("min"), min, "{} min", v.name);
+                    assert_eq!(real("max"), max, "{} max", v.name);
+                    assert_eq!(real("nominal"), nominal, "{} nominal", v.name);
                 }
-                VarType::Integer { start: s } => {
+                VarType::Integer { start: s, min, max } => {
                     assert!(element.has_tag_name("Integer"), "{}", v.name);
                     assert_eq!(start.map(|s| s.parse::<i32>().unwrap()), s, "{}", v.name);
+                    let integer = |name| attr(element, name).map(|s| s.parse::<i32>().unwrap());
+                    assert_eq!(integer("min"), min, "{} min", v.name);
+                    assert_eq!(integer("max"), max, "{} max", v.name);
                 }
                 VarType::Boolean { start: s } => {
                     assert!(element.has_tag_name("Boolean"), "{}", v.name);

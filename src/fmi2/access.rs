@@ -30,10 +30,11 @@ impl Instance {
         Ok(variable)
     }
 
-    /// Shared body of the four fmi2GetXXX. `T: Recorded` keeps the Real values handed out, so
-    /// that after a discarded step a variable the model cannot compute at the failed inputs
-    /// is answered with fmi2Warning and its last value instead of an error.
-    pub fn get_values<T: Recorded>(
+    /// Shared body of the four fmi2GetXXX. After a discarded step the model answers with the
+    /// outputs of its last accepted point (`CoSimModel::do_step`); the call then says so with
+    /// fmi2Warning, once per call, since those outputs do not describe the inputs the master
+    /// last set.
+    pub fn get_values<T>(
         &mut self,
         access: Access,
         vrs: &[ValueRef],
@@ -50,40 +51,30 @@ impl Instance {
         if let Err(status) = self.call_model(|m| m.prepare_get(access, vrs)) {
             return status;
         }
-        let mut status = Status::Ok;
+        let mut outputs_read = false;
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let variable = match self.check_access(access, vr, false) {
                 Ok(variable) => variable,
                 Err(status) => return status,
             };
-            let index = self.info().index_of(access, vr).expect("checked") - 1;
             match self.call_model(|m| get(m, vr)) {
-                Ok(Ok(value)) => {
-                    value.record(&mut self.last_reals[index]);
-                    *slot = value;
-                }
-                Ok(Err(message)) => {
-                    let last = T::recall(self.last_reals[index]);
-                    match last {
-                        Some(value) if self.phase() == Phase::StepFailed => {
-                            self.report(
-                                Level::Warning,
-                                &format!(
-                                    "{}: {message}; after the discarded step this is its last valid value, {}",
-                                    variable.name,
-                                    value.describe()
-                                ),
-                            );
-                            *slot = value;
-                            status = Status::Warning;
-                        }
-                        _ => return self.fail(&format!("{}: {message}", variable.name)),
-                    }
-                }
+                Ok(Ok(value)) => *slot = value,
+                Ok(Err(message)) => return self.fail(&format!("{}: {message}", variable.name)),
                 Err(status) => return status,
             }
+            outputs_read |= variable.causality == Causality::Output;
         }
-        status
+        if outputs_read && self.phase == StepFailed {
+            let message = format!(
+                "the last step was discarded (fmi2DoStep answered fmi2Discard): the outputs are \
+                 those of the last accepted point, t = {}, not of the inputs set for the \
+                 discarded step",
+                self.last_successful_time()
+            );
+            self.report(Level::Warning, &message);
+            return Status::Warning;
+        }
+        Status::Ok
     }
 
     /// Shared body of the four fmi2SetXXX.
@@ -150,30 +141,3 @@ fn may_set(variable: &Variable, phase: Phase) -> bool {
         _ => false,
     }
 }
-
-/// A value type of fmi2GetXXX, as far as the last-value record is concerned: only Reals are
-/// computed (the other types are parameters, which never fail to read).
-pub trait Recorded: Sized {
-    fn record(&self, _slot: &mut Option<f64>) {}
-    fn recall(_slot: Option<f64>) -> Option<Self> {
-        None
-    }
-    fn describe(&self) -> String {
-        String::new()
-    }
-}
-
-impl Recorded for f64 {
-    fn record(&self, slot: &mut Option<f64>) {
-        *slot = Some(*self);
-    }
-    fn recall(slot: Option<f64>) -> Option<Self> {
-        slot
-    }
-    fn describe(&self) -> String {
-        format!("{self:e}")
-    }
-}
-
-impl Recorded for i32 {}
-impl Recorded for String {}

@@ -78,15 +78,10 @@ pub struct Instance {
     pub(super) strings: Vec<CString>,
     /// The FMU states this instance created and has not freed, by handle (see `state.rs`).
     pub(super) states: HashMap<usize, Box<SavedState>>,
-    /// The last value fmi2GetReal handed out for each Real variable (by table index): what a
-    /// master reads after a discarded step when the model cannot compute a variable at the
-    /// inputs that failed (FMI 2.0 lets it read them then "for debugging").
-    pub(super) last_reals: Vec<Option<f64>>,
 }
 
 impl Instance {
     pub fn new(model: Box<dyn ModelObject>, logger: Logger, resource_dir: Option<PathBuf>) -> Self {
-        let variable_count = model.info().variables.len();
         Self {
             magic: INSTANCE_MAGIC,
             model,
@@ -97,16 +92,11 @@ impl Instance {
             resource_dir,
             strings: Vec::new(),
             states: HashMap::new(),
-            last_reals: vec![None; variable_count],
         }
     }
 
     pub fn info(&self) -> &'static ModelInfo {
         self.model.info()
-    }
-
-    pub fn phase(&self) -> Phase {
-        self.phase
     }
 
     /// Serves one fmi2 call: refuses it unless the state table allows it in the current
@@ -272,7 +262,6 @@ impl Instance {
         self.clock = Clock::new();
         self.phase = Instantiated;
         self.strings.clear();
-        self.last_reals.fill(None);
         self.event("reset to the instantiated state with start values");
         Status::Ok
     }

@@ -211,8 +211,15 @@ impl<M: CoSimModel> ModelObject for M {
         encode(self)
     }
     fn decode_same_type(&self, bytes: &[u8]) -> Result<Box<dyn ModelObject>, String> {
-        let model: M = postcard::from_bytes(bytes)
+        let (model, rest): (M, _) = postcard::take_from_bytes(bytes)
             .map_err(|e| format!("cannot deserialize the model state: {e}"))?;
+        if !rest.is_empty() {
+            // Bytes left over: written by a longer layout than this model's.
+            return Err(format!(
+                "cannot deserialize the model state: {} bytes after its end",
+                rest.len()
+            ));
+        }
         model
             .validate_state()
             .map_err(|e| format!("the serialized model state is inconsistent: {e}"))?;

@@ -17,8 +17,13 @@ pub struct SavedState {
     clock: Clock,
 }
 
-/// Byte layout of a serialized state (postcard). `format` changes whenever this struct or a
-/// model's serialized fields change meaning.
+/// Byte layout of a serialized state (postcard). postcard is not self-describing: it decodes
+/// a struct by the reader's field list, so bytes written by another layout are misread rather
+/// than refused (and `#[serde(default)]` never applies). `WIRE_FORMAT` therefore changes
+/// whenever this struct or any serialized field of a model (its parameters, inputs, film)
+/// changes, and the header (`magic`, `format`) is read and checked on its own before the rest.
+/// tests/fmi_state_format.rs keeps a state of the current format as a fixture and fails when
+/// the bytes change without a bump.
 #[derive(Serialize, Deserialize)]
 struct Wire {
     magic: [u8; 4],
@@ -30,7 +35,14 @@ struct Wire {
 }
 
 const WIRE_MAGIC: [u8; 4] = *b"LJst";
-const WIRE_FORMAT: u16 = 1;
+const WIRE_FORMAT: u16 = 2;
+
+/// The first fields of [`Wire`], whose layout never changes, so any state can be told apart.
+#[derive(Deserialize)]
+struct Header {
+    magic: [u8; 4],
+    format: u16,
+}
 
 impl Instance {
     fn snapshot(&self) -> SavedState {
@@ -126,13 +138,27 @@ impl Instance {
     }
 
     fn decode(&self, bytes: &[u8]) -> Result<SavedState, String> {
-        let wire: Wire = postcard::from_bytes(bytes)
+        let header: Header = postcard::from_bytes(bytes)
             .map_err(|e| format!("not a serialized FMU state of this FMU: {e}"))?;
-        if wire.magic != WIRE_MAGIC || wire.format != WIRE_FORMAT {
+        if header.magic != WIRE_MAGIC {
             return Err(format!(
-                "serialized FMU state has format {:?}/{}, expected {WIRE_MAGIC:?}/{WIRE_FORMAT}",
-                wire.magic, wire.format
+                "not a serialized FMU state of this FMU: it starts with {:?}, expected {:?}",
+                header.magic, WIRE_MAGIC
             ));
+        }
+        if header.format != WIRE_FORMAT {
+            return Err(format!(
+                "serialized FMU state version mismatch: format {}, expected {WIRE_FORMAT} \
+                 (written by another release of this FMU, whose layout this one cannot read)",
+                header.format
+            ));
+        }
+        let damaged =
+            |e: String| format!("serialized FMU state (format {WIRE_FORMAT}) is damaged: {e}");
+        let (wire, rest): (Wire, _) =
+            postcard::take_from_bytes(bytes).map_err(|e| damaged(e.to_string()))?;
+        if !rest.is_empty() {
+            return Err(damaged(format!("{} bytes after its end", rest.len())));
         }
         if wire.guid != self.info().guid {
             return Err(format!(

@@ -25,6 +25,9 @@ const INFO: ModelInfo = ModelInfo {
         ty: VarType::Real {
             unit: None,
             start: Some(1.0),
+            min: None,
+            max: None,
+            nominal: None,
         },
         depends_on: &[],
     }],

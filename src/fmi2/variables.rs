@@ -70,15 +70,22 @@ impl EnumType {
     }
 }
 
-/// Type of a variable with its start value (`None` for calculated outputs).
+/// Type of a variable with its start value (`None` for calculated outputs). `min` and `max`
+/// are the range the model accepts, inclusive as in FMI 2.0 (written to modelDescription.xml
+/// so that tools show and enforce it); `nominal` is the typical magnitude, for scaling.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum VarType {
     Real {
         unit: Option<&'static Unit>,
         start: Option<f64>,
+        min: Option<f64>,
+        max: Option<f64>,
+        nominal: Option<f64>,
     },
     Integer {
         start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
     },
     Boolean {
         start: Option<bool>,
@@ -121,6 +128,53 @@ pub struct Variable {
     /// For outputs: the inputs (by value reference) the output depends on at run time
     /// (ModelStructure/Outputs). Empty for parameters and inputs.
     pub depends_on: &'static [ValueRef],
+}
+
+/// The smallest declarable minimum of a strictly positive Real: FMI's `min` is inclusive, and
+/// the smallest normal double excludes 0 while admitting every ordinary positive value.
+pub const POSITIVE: f64 = f64::MIN_POSITIVE;
+
+impl Variable {
+    /// The same Real variable with the accepted range `min..=max`.
+    pub const fn real_range(mut self, min: Option<f64>, max: Option<f64>) -> Self {
+        match &mut self.ty {
+            VarType::Real {
+                min: low,
+                max: high,
+                ..
+            } => {
+                *low = min;
+                *high = max;
+            }
+            _ => panic!("real_range on a variable that is not Real"),
+        }
+        self
+    }
+
+    /// The same Integer variable with the accepted range `min..=max`.
+    pub const fn integer_range(mut self, min: Option<i32>, max: Option<i32>) -> Self {
+        match &mut self.ty {
+            VarType::Integer {
+                min: low,
+                max: high,
+                ..
+            } => {
+                *low = min;
+                *high = max;
+            }
+            _ => panic!("integer_range on a variable that is not Integer"),
+        }
+        self
+    }
+
+    /// The same Real variable with a nominal value (> 0).
+    pub const fn nominal(mut self, value: f64) -> Self {
+        match &mut self.ty {
+            VarType::Real { nominal, .. } => *nominal = Some(value),
+            _ => panic!("nominal on a variable that is not Real"),
+        }
+        self
+    }
 }
 
 /// `<DefaultExperiment>`.

@@ -7,7 +7,7 @@
 #![forbid(unsafe_code)]
 
 use super::logging::Category;
-use super::variables::{Causality, ModelInfo, VarType, Variability, Variable};
+use super::variables::{Causality, ModelInfo, VarType, Variability, Variable, POSITIVE};
 use std::fmt::Write;
 
 /// Escapes text for an XML attribute value or element content.
@@ -74,17 +74,34 @@ fn scalar_variable(out: &mut String, v: &Variable) {
     }
     out.push_str(">\n      ");
     match v.ty {
-        VarType::Real { unit, start } => {
+        VarType::Real {
+            unit,
+            start,
+            min,
+            max,
+            nominal,
+        } => {
             out.push_str("<Real");
             if let Some(unit) = unit {
                 let _ = write!(out, " unit=\"{}\"", escape(unit.name));
+            }
+            // The schema's attribute order: unit, min, max, nominal, start.
+            for (name, value) in [("min", min), ("max", max), ("nominal", nominal)] {
+                if let Some(value) = value {
+                    let _ = write!(out, " {name}=\"{}\"", real(value));
+                }
             }
             if let Some(start) = start {
                 let _ = write!(out, " start=\"{}\"", real(start));
             }
         }
-        VarType::Integer { start } => {
+        VarType::Integer { start, min, max } => {
             out.push_str("<Integer");
+            for (name, value) in [("min", min), ("max", max)] {
+                if let Some(value) = value {
+                    let _ = write!(out, " {name}=\"{value}\"");
+                }
+            }
             if let Some(start) = start {
                 let _ = write!(out, " start=\"{start}\"");
             }
@@ -273,19 +290,20 @@ pub fn documentation(info: &ModelInfo) -> String {
     out.push_str(info.documentation_html);
     out.push_str(
         "<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
-         <th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n",
+         <th>type</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n",
     );
     for v in info.variables {
         let (ty, unit, start) = type_unit_start(v);
         let _ = writeln!(
             out,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             escape(v.name),
             v.vr,
             causality(v.causality),
             escape(&ty),
             escape(&unit),
             escape(&start),
+            escape(&range(v)),
             escape(v.description)
         );
     }
@@ -305,12 +323,12 @@ pub fn documentation(info: &ModelInfo) -> String {
 /// A variable's type (with an enumeration's items), unit and start value as documentation text.
 fn type_unit_start(v: &Variable) -> (String, String, String) {
     match v.ty {
-        VarType::Real { unit, start } => (
+        VarType::Real { unit, start, .. } => (
             "Real".to_string(),
             unit.map_or("1", |u| u.name).to_string(),
             start.map(real).unwrap_or_default(),
         ),
-        VarType::Integer { start } => (
+        VarType::Integer { start, .. } => (
             "Integer".into(),
             String::new(),
             start.map(|s| s.to_string()).unwrap_or_default(),
@@ -339,23 +357,63 @@ fn type_unit_start(v: &Variable) -> (String, String, String) {
     }
 }
 
+/// The declared range (and nominal value) as documentation text: `> 0` for the strictly
+/// positive minimum, brackets for inclusive bounds.
+fn range(v: &Variable) -> String {
+    let text = |value: f64| {
+        if value == POSITIVE {
+            "0".to_string()
+        } else {
+            real(value)
+        }
+    };
+    let (min, max, nominal) = match v.ty {
+        VarType::Real {
+            min, max, nominal, ..
+        } => (min.map(text), max.map(text), nominal),
+        VarType::Integer { min, max, .. } => (
+            min.map(|m| m.to_string()),
+            max.map(|m| m.to_string()),
+            None,
+        ),
+        _ => (None, None, None),
+    };
+    let positive = matches!(v.ty, VarType::Real { min: Some(POSITIVE), .. });
+    let open = if positive { "(" } else { "[" };
+    let mut out = match (min, max) {
+        (Some(low), Some(high)) => format!("{open}{low}, {high}]"),
+        (Some(_), None) if positive => "> 0".to_string(),
+        (Some(low), None) => format!(">= {low}"),
+        (None, Some(high)) => format!("<= {high}"),
+        (None, None) => String::new(),
+    };
+    if let Some(nominal) = nominal {
+        if !out.is_empty() {
+            out.push_str("; ");
+        }
+        out.push_str(&format!("nominal {}", real(nominal)));
+    }
+    out
+}
+
 /// The variable table as Markdown, for docs/fmus.md (`cargo xtask xml` keeps it current).
 pub fn variables_markdown(info: &ModelInfo) -> String {
     let cell = |text: &str| text.replace('|', "\\|");
     let mut out = String::from(
-        "| name | vr | causality | type | unit | start | description |\n|---|---|---|---|---|---|---|\n",
+        "| name | vr | causality | type | unit | start | range | description |\n|---|---|---|---|---|---|---|---|\n",
     );
     for v in info.variables {
         let (ty, unit, start) = type_unit_start(v);
         let _ = writeln!(
             out,
-            "| `{}` | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |",
             v.name,
             v.vr,
             causality(v.causality),
             cell(&ty),
             cell(&unit),
             cell(&start),
+            cell(&range(v)),
             cell(v.description)
         );
     }

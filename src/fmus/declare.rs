@@ -16,6 +16,7 @@ pub const N_S_PER_M: Unit = Unit::si("N.s/m", 1, 0, -1, 0);
 pub const N_S_PER_RAD: Unit = Unit::si("N.s/rad", 1, 1, -1, -1);
 pub const PA: Unit = Unit::si("Pa", 1, -1, -2, 0);
 pub const PA_S: Unit = Unit::si("Pa.s", 1, -1, -1, 0);
+pub const M3: Unit = Unit::si("m3", 0, 3, 0, 0);
 pub const M3_PER_S: Unit = Unit::si("m3/s", 0, 3, -1, 0);
 pub const W: Unit = Unit::si("W", 1, 2, -3, 0);
 pub const N_M: Unit = Unit::si("N.m", 1, 2, -2, 0);
@@ -38,6 +39,9 @@ pub const fn real_parameter(
         ty: VarType::Real {
             unit,
             start: Some(start),
+            min: None,
+            max: None,
+            nominal: None,
         },
         depends_on: &[],
     }
@@ -55,7 +59,11 @@ pub const fn integer_parameter(
         description,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
-        ty: VarType::Integer { start: Some(start) },
+        ty: VarType::Integer {
+            start: Some(start),
+            min: None,
+            max: None,
+        },
         depends_on: &[],
     }
 }
@@ -97,6 +105,9 @@ pub const fn input(
         ty: VarType::Real {
             unit: Some(unit),
             start: Some(0.0),
+            min: None,
+            max: None,
+            nominal: None,
         },
         depends_on: &[],
     }
@@ -116,7 +127,13 @@ pub const fn output(
         description,
         causality: Causality::Output,
         variability: Variability::Continuous,
-        ty: VarType::Real { unit, start: None },
+        ty: VarType::Real {
+            unit,
+            start: None,
+            min: None,
+            max: None,
+            nominal: None,
+        },
         depends_on,
     }
 }

@@ -38,7 +38,9 @@ pub enum FiniteMesh {
     Paper,
 }
 
-/// Options of the Finite (FVM) model.
+/// Options of the Finite (FVM) model. Part of a saved model state (postcard, which is not
+/// self-describing and ignores `#[serde(default)]`): adding, removing or reordering a field
+/// changes the layout of every saved state, which the FMU's state format version must follow.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FiniteOptions {
     /// Cells around the circumference (paper: 30; at least 4).
@@ -50,23 +52,18 @@ pub struct FiniteOptions {
     pub tolerance: f64,
     /// Keep the circumferential (θ) pressure-flow term (default). `false` drops it, so the
     /// FVM solves the short-bearing equation numerically (paper Table 8).
-    #[serde(default = "default_true")]
     pub circumferential_flow: bool,
     /// Grading of the θ mesh toward the minimum film, in [0, 1): 0 = uniform (the paper's
     /// mesh, default). g > 0 places the cell faces at the Sommerfeld angles of an eccentricity
     /// g·ε, so cells near h_min shrink like √((1 − gε)/(1 + gε)) (the pressure peak's width
     /// scales like √(1 − ε)).
-    #[serde(default)]
     pub theta_grading: f64,
-    /// The mesh (states saved before this option existed had the turning uniform mesh).
-    #[serde(default = "uniform_mesh")]
+    /// The mesh.
     pub mesh: FiniteMesh,
     /// `Adaptive` only: the target relative error of the film force against the mesh-converged
     /// solution, in [`MIN_ACCURACY`, `MAX_ACCURACY`] (default 0.01).
-    #[serde(default = "default_accuracy")]
     pub accuracy: f64,
     /// Where oil is supplied (default: nowhere, the periodic film).
-    #[serde(default)]
     pub supply: Supply,
     /// Gauge pressure above the cavitation pressure at both ends z = ±L/2 [Pa] (default 0;
     /// about 1e5 for ends open to the atmosphere), for every cavitation option.
@@ -113,14 +110,6 @@ impl Supply {
 pub const MIN_ACCURACY: f64 = 1e-4;
 /// Largest accepted `accuracy` (coarser meshes stop resolving the peak at all).
 pub const MAX_ACCURACY: f64 = 0.1;
-
-fn default_true() -> bool {
-    true
-}
-
-fn uniform_mesh() -> FiniteMesh {
-    FiniteMesh::Uniform
-}
 
 fn default_accuracy() -> f64 {
     0.01

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 
 pub mod host_log;
 pub mod raw;
+pub mod session;
 
 pub const FMU: &str = "JournalBearing";
 pub const CRANK_FMU: &str = "SliderCrank";

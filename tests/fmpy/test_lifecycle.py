@@ -282,7 +282,7 @@ def test_simulate_fmu_reports_a_collapse_through_its_logger(bearing):
     """fmpy.simulate_fmu driving the journal into the wall: fmi2DoStep returns fmi2Discard
     with the FMU's reason in fmpy's logger. fmpy then (the FMU did not ask to terminate: a
     master may retry with a smaller step) samples the outputs again at the last successful
-    time: the FMU answers each with fmi2Warning and its last valid value, named in a warning.
+    time: the FMU answers with the outputs of its last accepted point and fmi2Warning saying so.
     fmpy then sets the inputs again without restoring a state, which FMI 2.0 does not allow
     after a discard (stepFailed), so the FMU answers fmi2Error and fmpy raises there."""
     messages = []
@@ -304,6 +304,6 @@ def test_simulate_fmu_reports_a_collapse_through_its_logger(bearing):
     assert warnings, "the outputs were read after the discard"
     for status, category, message in warnings:
         assert (status, category) == (WARNING, "logStatusWarning")
-        assert message.startswith("fmi2GetReal: ") and "last valid value" in message
+        assert message.startswith("fmi2GetReal: ") and "last accepted point" in message
     assert failure[:2] == (ERROR, "logStatusError")
     assert failure[2].startswith("fmi2SetReal: not allowed in state StepFailed")

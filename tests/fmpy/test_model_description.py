@@ -19,6 +19,7 @@ DAMPING = dict(kg=1, s=-1)  # N s/m
 PRESSURE = dict(kg=1, m=-1, s=-2)
 VISCOSITY = dict(kg=1, m=-1, s=-1)
 FLOW = dict(m=3, s=-1)
+VOLUME = dict(m=3)
 POWER = dict(kg=1, m=2, s=-3)
 TORQUE = dict(kg=1, m=2, s=-2)
 MASS = dict(kg=1)
@@ -41,13 +42,16 @@ BEARING = {
     # The paper's 30 x 30 finite-volume mesh; Reynolds cavitation by default.
     "n_theta": ("parameter", None, 30, None),
     "n_z": ("parameter", None, 30, None),
-    "cavitation": ("parameter", None, "reynolds", {"reynolds", "clip"}),
+    "cavitation": ("parameter", None, "reynolds", {"reynolds", "clip", "mass_conserving"}),
     # No oil supply by default (the periodic film); two 20-degree grooves when asked for.
     "supply": ("parameter", None, "none", {"none", "max_film_line", "axial_grooves"}),
     "supply_pressure": ("parameter", PRESSURE, 0.0, None),
     "groove_count": ("parameter", None, 2, None),
     "groove_angle": ("parameter", ANGLE, 0.0, None),
     "groove_width": ("parameter", ANGLE, 0.3490658503988659, None),
+    # Bearing ends at the cavitation pressure (gauge 0) and a full initial film by default.
+    "ambient_pressure": ("parameter", PRESSURE, 0.0, None),
+    "initial_fill": ("parameter", NONE, 1.0, None),
     # The simulation starts with the journal centred and at rest.
     "e_x": ("input", LENGTH, 0.0, None),
     "e_y": ("input", LENGTH, 0.0, None),
@@ -66,6 +70,9 @@ BEARING = {
     "power_loss": ("output", POWER, None, None),
     "side_flow": ("output", FLOW, None, None),
     "supply_flow": ("output", FLOW, None, None),
+    "film_volume": ("output", VOLUME, None, None),
+    "cavitated_area_fraction": ("output", NONE, None, None),
+    "p_max_angle": ("output", ANGLE, None, None),
 }
 
 CRANK = {
@@ -208,3 +215,20 @@ def test_log_categories_are_declared(fmu_and_contract):
     fmu, _ = fmu_and_contract
     assert fmu.categories, "no LogCategories"
     assert all(name for name in fmu.categories)
+
+
+def test_declared_ranges(bearing):
+    """The ranges the FMU checks at initialization are declared for tools to show (min/max),
+    and the small inputs carry a nominal of their scale (e ~ c)."""
+    variables = bearing.variables
+    for name in ("D", "L", "c", "mu", "groove_width"):
+        assert 0.0 < float(variables[name].min) < 1e-300, name
+    for name, (low, high) in {"accuracy": (1e-4, 0.1), "initial_fill": (0.0, 1.0)}.items():
+        assert (float(variables[name].min), float(variables[name].max)) == (low, high), name
+    for name in ("supply_pressure", "ambient_pressure"):
+        assert float(variables[name].min) == 0.0 and variables[name].max is None, name
+    assert (int(variables["groove_count"].min), int(variables["groove_count"].max)) == (1, 8)
+    for name in ("e_x", "e_y"):
+        assert float(variables[name].nominal) == float(variables["c"].start), name
+    for name in ("v_x", "v_y", "omega"):
+        assert float(variables[name].nominal) > 0.0, name

@@ -21,13 +21,47 @@ pub fn target_dir() -> PathBuf {
         .unwrap_or_else(|| root().join("target"))
 }
 
-/// The FMI 2.0 platform folder for this machine. FMI 2.0 has no name for 64-bit ARM Linux;
-/// importers (fmpy, rust-fmi) look in linux64 there too.
+/// The FMI 2.0 platform folder for this machine. FMI 2.0's `linux64` means x86-64 Linux and
+/// the standard has no folder for 64-bit ARM Linux, so an ARM build is not packaged at all
+/// (an importer on x86-64 would find a binary it cannot load).
 pub fn platform() -> Result<&'static str> {
     match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64" | "aarch64") => Ok("linux64"),
-        (os, arch) => Err(format!("packaging for {os}/{arch} is not supported")),
+        ("linux", "x86_64") => Ok("linux64"),
+        (os, arch) => Err(format!(
+            "packaging for {os}/{arch} is not supported: FMI 2.0 names no platform folder for \
+             it (binaries/linux64 is x86-64 Linux only)"
+        )),
     }
+}
+
+/// ELF e_machine of x86-64 (System V ABI).
+const EM_X86_64: u16 = 62;
+
+/// Refuses to package `binary` under binaries/linux64 unless it is a 64-bit little-endian
+/// x86-64 ELF shared object: the header, not the build host, says what the file is.
+fn check_linux64_binary(binary: &[u8], path: &Path) -> Result {
+    let fail = |what: String| {
+        Err(format!(
+            "{} cannot go under binaries/linux64: {what}",
+            path.display()
+        ))
+    };
+    if binary.len() < 20 || binary[..4] != *b"\x7fELF" {
+        return fail("not an ELF file".into());
+    }
+    if binary[4] != 2 || binary[5] != 1 {
+        return fail(format!(
+            "ELF class {} / data {}, expected 2 (64-bit) / 1 (little-endian)",
+            binary[4], binary[5]
+        ));
+    }
+    let machine = u16::from_le_bytes([binary[18], binary[19]]);
+    if machine != EM_X86_64 {
+        return fail(format!(
+            "ELF e_machine {machine}, expected {EM_X86_64} (x86-64)"
+        ));
+    }
+    Ok(())
 }
 
 /// `fmu-metadata <args>` from the release build.
@@ -106,6 +140,7 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
     let library = crate::zig::build_glibc_baseline()?;
     let binary =
         fs::read(&library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    check_linux64_binary(&binary, &library)?;
     let out_dir = root().join("fmu-build");
     fs::create_dir_all(&out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
@@ -137,8 +172,9 @@ pub fn build_fmus() -> Result<Vec<PathBuf>> {
             model_description: xml,
         });
     }
-    let system = ssp::write_ssp(&out_dir, &built)?;
-    eprintln!("xtask: wrote {}", system.display());
+    for system in ssp::write_ssps(&out_dir, &built)? {
+        eprintln!("xtask: wrote {}", system.display());
+    }
     eprintln!(
         "xtask: `cargo xtask fmu` took {:.1} s",
         started.elapsed().as_secs_f64()
@@ -280,6 +316,33 @@ pub fn cosim(subcommand: &str, extra: &[String]) -> Result {
 
 #[cfg(test)]
 mod tests {
+    use std::path::Path;
+
+    /// A 20-byte ELF header prefix: magic, class, data, then e_machine at offset 18.
+    fn header(class: u8, machine: u16) -> Vec<u8> {
+        let mut bytes = b"\x7fELF".to_vec();
+        bytes.extend([class, 1, 1, 0]);
+        bytes.resize(18, 0);
+        bytes.extend(machine.to_le_bytes());
+        bytes
+    }
+
+    #[test]
+    fn only_x86_64_elf_goes_under_linux64() {
+        // e_machine values from the System V ABI: 62 = x86-64, 183 = AArch64, 3 = i386.
+        let path = Path::new("lib.so");
+        assert!(super::check_linux64_binary(&header(2, 62), path).is_ok());
+        let arm = super::check_linux64_binary(&header(2, 183), path).unwrap_err();
+        assert!(arm.contains("e_machine 183"), "{arm}");
+        assert!(super::check_linux64_binary(&header(1, 3), path).is_err());
+        assert!(super::check_linux64_binary(b"MZ not elf at all", path).is_err());
+        // The library this machine builds (the xtask itself is such an ELF on x86-64).
+        let own = std::fs::read(std::env::current_exe().unwrap()).unwrap();
+        if cfg!(target_arch = "x86_64") {
+            assert!(super::check_linux64_binary(&own, path).is_ok());
+        }
+    }
+
     #[test]
     fn utc_date_time_matches_known_dates() {
         // Reference values from `date -u -d @<seconds> +%FT%TZ`.

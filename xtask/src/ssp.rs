@@ -1,6 +1,8 @@
-//! The coupled system as an SSP 1.0 archive, `fmu-build/SliderCrankBearing.ssp`: the committed
+//! The coupled system as SSP 1.0 archives, `fmu-build/SliderCrankBearing.ssp`: the committed
 //! `modelDescription/SliderCrankBearing.ssd` (as `SystemStructure.ssd`) and its parameter set
-//! `modelDescription/SliderCrankBearing.ssv`, with the FMUs the SSD names, fresh from `cargo xtask fmu`.
+//! `modelDescription/SliderCrankBearing.ssv`, with the FMUs the SSD names, fresh from `cargo xtask fmu`;
+//! and one archive per further parameter set of [`VARIANTS`] (the same SSD and FMUs, that set
+//! packed where the SSD binds its parameters).
 //!
 //! Before packing, the parameter set is checked against the FMUs' model descriptions, so that
 //! what a tool applies from it is what we meant: every name is `<component>.<parameter>` of a
@@ -18,6 +20,16 @@ use std::path::{Path, PathBuf};
 
 const NAME: &str = "SliderCrankBearing";
 
+/// Each shipped archive's name and the committed parameter set it binds.
+pub const VARIANTS: [(&str, &str); 2] = [
+    (NAME, "SliderCrankBearing.ssv"),
+    // The finite film with mass-conserving cavitation, whose film content is a state.
+    (
+        "SliderCrankBearingMassConserving",
+        "SliderCrankBearingMassConserving.ssv",
+    ),
+];
+
 /// An FMU just built: its archive and its modelDescription.xml.
 pub struct BuiltFmu {
     pub identifier: String,
@@ -25,8 +37,17 @@ pub struct BuiltFmu {
     pub model_description: String,
 }
 
-/// Writes `<out_dir>/SliderCrankBearing.ssp` from the committed SSD and SSV and `fmus`.
-pub fn write_ssp(out_dir: &Path, fmus: &[BuiltFmu]) -> Result<PathBuf> {
+/// Writes every archive of [`VARIANTS`] into `out_dir`; returns their paths.
+pub fn write_ssps(out_dir: &Path, fmus: &[BuiltFmu]) -> Result<Vec<PathBuf>> {
+    VARIANTS
+        .iter()
+        .map(|&(archive, ssv)| write_ssp(out_dir, fmus, archive, ssv))
+        .collect()
+}
+
+/// Writes `<out_dir>/<archive>.ssp` from the committed SSD, the committed parameter set `ssv`
+/// (packed as the SSD's bound `resources/SliderCrankBearing.ssv`) and `fmus`.
+fn write_ssp(out_dir: &Path, fmus: &[BuiltFmu], archive: &str, ssv: &str) -> Result<PathBuf> {
     let read = |path: PathBuf| {
         fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
     };
@@ -34,7 +55,7 @@ pub fn write_ssp(out_dir: &Path, fmus: &[BuiltFmu]) -> Result<PathBuf> {
     let ssd_text = read(ssd_path.clone())?;
     let ssd = parse(&ssd_text, &ssd_path)?;
     let ssv_entry = format!("resources/{NAME}.ssv");
-    let ssv_path = root().join("modelDescription").join(format!("{NAME}.ssv"));
+    let ssv_path = root().join("modelDescription").join(ssv);
     let ssv_text = read(ssv_path.clone())?;
     let ssv = parse(&ssv_text, &ssv_path)?;
 
@@ -84,7 +105,7 @@ pub fn write_ssp(out_dir: &Path, fmus: &[BuiltFmu]) -> Result<PathBuf> {
             .map_err(|e| format!("{}: parameter {name}: {e}", ssv_path.display()))?;
     }
 
-    let path = out_dir.join(format!("{NAME}.ssp"));
+    let path = out_dir.join(format!("{archive}.ssp"));
     let entries: Vec<(String, &[u8])> = entries.iter().map(|(n, d)| (n.clone(), &d[..])).collect();
     write_zip(&path, &entries)?;
     Ok(path)

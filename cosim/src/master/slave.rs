@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::fmi2::{Fmi2Error, Fmi2Status};
-use fmi::schema::fmi2::ScalarVariableElement;
+use fmi::schema::fmi2::{Causality, ScalarVariableElement};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
 
 use super::MasterError;
@@ -32,6 +32,8 @@ pub struct Slave {
     _import: Fmi2Import,
     path: PathBuf,
     real_refs: HashMap<String, u32>,
+    /// The Real inputs' value references, in modelDescription order.
+    real_inputs: Vec<u32>,
     integer_refs: HashMap<String, u32>,
     /// For each Enumeration variable, its items' names and values (from its declaredType).
     enumeration_items: HashMap<String, Vec<(String, i32)>>,
@@ -74,11 +76,15 @@ impl Slave {
             )));
         }
         let mut real_refs = HashMap::new();
+        let mut real_inputs = Vec::new();
         let mut integer_refs = HashMap::new();
         for variable in description.get_model_variables() {
             match variable.elem {
                 ScalarVariableElement::Real(_) => {
                     real_refs.insert(variable.name.clone(), variable.value_reference);
+                    if variable.causality == Causality::Input {
+                        real_inputs.push(variable.value_reference);
+                    }
                 }
                 ScalarVariableElement::Integer(_) | ScalarVariableElement::Enumeration => {
                     integer_refs.insert(variable.name.clone(), variable.value_reference);
@@ -105,6 +111,7 @@ impl Slave {
             _import: import,
             path: path.to_path_buf(),
             real_refs,
+            real_inputs,
             integer_refs,
             enumeration_items,
             saved: None,
@@ -210,15 +217,23 @@ impl Slave {
         known: u32,
         out: &mut [f64],
     ) -> Result<(), MasterError> {
-        // The importer (fmi 0.8) asserts known.len() == unknown.len(); repeating the known
-        // reference with a zero seed gives the same single-direction derivative.
-        let known_refs = vec![known; unknowns.len()];
-        let mut seed = vec![0.0; unknowns.len()];
+        // The importer (fmi 0.8) asserts as many knowns as unknowns, which the standard does
+        // not ask. Each known is passed once: the seed direction is completed with the FMU's
+        // other Real inputs at seed 0 (they do not change the product), and a request for
+        // more unknowns than the FMU has inputs is split into calls of that width.
+        let mut knowns = vec![known];
+        knowns.extend(self.real_inputs.iter().copied().filter(|&vr| vr != known));
+        let mut seed = vec![0.0; knowns.len()];
         seed[0] = 1.0;
-        let result = self
-            .instance
-            .get_directional_derivative(unknowns, &known_refs, &seed, out);
-        self.check(result, "fmi2GetDirectionalDerivative")
+        let width = knowns.len();
+        for (part, values) in unknowns.chunks(width).zip(out.chunks_mut(width)) {
+            let n = part.len();
+            let result =
+                self.instance
+                    .get_directional_derivative(part, &knowns[..n], &seed[..n], values);
+            self.check(result, "fmi2GetDirectionalDerivative")?;
+        }
+        Ok(())
     }
 
     /// Saves the slave's state in its one reusable slot (fmi2GetFMUstate).

@@ -260,7 +260,10 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: created by Box::into_raw in fmi2Instantiate; the caller gives it up now.
         let mut instance = unsafe { Box::from_raw(instance) };
-        instance.magic = 0;
+        // The box is freed right after this store, so the compiler may drop a plain store as
+        // dead; the cleared magic is what makes a later call with the stale pointer refused.
+        // SAFETY: `magic` is a field of the live box, aligned and writable.
+        unsafe { std::ptr::write_volatile(&mut instance.magic, 0) };
     }));
 }
 

@@ -3,7 +3,7 @@
 use super::variables::*;
 use super::{Evaluation, Failure, JournalBearing};
 use crate::fmi2::{Access, CoSimModel, Experiment, ModelInfo, StepError, ValueRef};
-use crate::physics::Film;
+use crate::physics::{Film, FilmError, FilmModel};
 
 impl CoSimModel for JournalBearing {
     const INFO: &'static ModelInfo = &INFO;
@@ -28,6 +28,8 @@ impl CoSimModel for JournalBearing {
             SUPPLY_PRESSURE => p.supply_pressure_pa,
             GROOVE_ANGLE => p.groove_angle_rad,
             GROOVE_WIDTH => p.groove_width_rad,
+            AMBIENT_PRESSURE => p.ambient_pressure_pa,
+            INITIAL_FILL => p.initial_fill,
             E_X => self.e_m[0],
             E_Y => self.e_m[1],
             V_X => self.v_m_s[0],
@@ -61,6 +63,9 @@ impl CoSimModel for JournalBearing {
                     POWER_LOSS => output.power_loss_w,
                     SIDE_FLOW => output.side_flow_m3_s,
                     SUPPLY_FLOW => output.supply_flow_m3_s,
+                    FILM_VOLUME => output.film_volume_m3,
+                    CAVITATED_AREA_FRACTION => output.cavitated_area_fraction,
+                    P_MAX_ANGLE => output.p_max_angle_rad,
                     _ => return Err(format!("no real variable has value reference {vr}")),
                 }
             }
@@ -79,6 +84,8 @@ impl CoSimModel for JournalBearing {
             SUPPLY_PRESSURE => &mut p.supply_pressure_pa,
             GROOVE_ANGLE => &mut p.groove_angle_rad,
             GROOVE_WIDTH => &mut p.groove_width_rad,
+            AMBIENT_PRESSURE => &mut p.ambient_pressure_pa,
+            INITIAL_FILL => &mut p.initial_fill,
             E_X => &mut self.e_m[0],
             E_Y => &mut self.e_m[1],
             V_X => &mut self.v_m_s[0],
@@ -131,8 +138,10 @@ impl CoSimModel for JournalBearing {
         Ok(())
     }
 
-    /// Builds the film model, which validates every parameter.
+    /// Builds the film model, which validates every parameter. The initial inputs are the
+    /// first accepted point.
     fn exit_initialization(&mut self, _: &Experiment) -> Result<(), String> {
+        self.accepted = self.inputs();
         self.film().map(|_| ()).map_err(Failure::message)
     }
 
@@ -151,12 +160,34 @@ impl CoSimModel for JournalBearing {
         }
     }
 
-    /// Algebraic model: nothing to integrate; evaluating at the step's inputs reports a film
-    /// collapse or a bad input here, as fmi2Discard, rather than at the next read.
-    fn do_step(&mut self, _time_s: f64, _step_s: f64) -> Result<(), StepError> {
-        match self.output() {
-            Ok(_) => Ok(()),
-            Err(Failure::Film(message)) => Err(StepError::Discard(message)),
+    /// Algebraic options: nothing to integrate; evaluating at the step's inputs reports a
+    /// film collapse or a bad input here, as fmi2Discard, rather than at the next read.
+    /// `mass_conserving`: the film content is advanced over the step from the inputs set
+    /// before the call (those at `time_s`); the outputs read afterwards are those of the new
+    /// content with whatever inputs are set then. Either way a discarded step leaves the
+    /// inputs, the film content and so the outputs at the last accepted point.
+    fn do_step(&mut self, _time_s: f64, step_s: f64) -> Result<(), StepError> {
+        let stateful = match self.film() {
+            Ok(film) => film.has_film_state(),
+            Err(failure) => return Err(StepError::Error(failure.message())),
+        };
+        let result = if stateful {
+            self.advance_film(step_s)
+        } else {
+            self.output().map(|_| ())
+        };
+        match result {
+            Ok(()) => {
+                self.accepted = self.inputs();
+                Ok(())
+            }
+            Err(Failure::Film(message)) => {
+                self.return_to_accepted();
+                Err(StepError::Discard(format!(
+                    "{message}; the inputs, the film and the outputs stay those of the last \
+                     accepted point"
+                )))
+            }
             Err(Failure::Parameter(error)) => Err(StepError::Error(error.to_string())),
         }
     }
@@ -175,6 +206,33 @@ impl CoSimModel for JournalBearing {
 }
 
 impl JournalBearing {
+    /// Moves the film content over `step_s` from the current inputs. On failure the content
+    /// is put back as it was before the step (a failed solve may have left it half-updated).
+    fn advance_film(&mut self, step_s: f64) -> Result<(), Failure> {
+        let kinematics = self.kinematics();
+        let film = self.film()?;
+        let before = film.clone();
+        let result = kinematics
+            .validate(film.geometry())
+            .and_then(|_| film.advance(&kinematics, step_s));
+        match result {
+            Ok(()) => {
+                // The cached outputs were those of the old content.
+                self.evaluation = Evaluation::Stale;
+                Ok(())
+            }
+            Err(error) => {
+                *film = before;
+                Err(match error {
+                    FilmError::InvalidParameter { .. } => {
+                        Failure::Parameter(super::parameter_error(error))
+                    }
+                    other => Failure::Film(other.to_string()),
+                })
+            }
+        }
+    }
+
     /// A parameter change rebuilds the film; an input change only re-evaluates it.
     fn invalidate(&mut self, vr: ValueRef) {
         if !INPUTS.contains(&vr) {

@@ -19,7 +19,8 @@ use crate::physics::{
 use serde::{Deserialize, Serialize};
 use variables::*;
 
-/// Parameter values as set through the FMI (validated at exit of initialization).
+/// Parameter values as set through the FMI (validated at exit of initialization). Part of the
+/// serialized FMU state: a change of these fields needs a new `WIRE_FORMAT` (src/fmi2/state.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Parameters {
     diameter_m: f64,
@@ -34,29 +35,13 @@ struct Parameters {
     cavitation: i32,
     mesh: i32,
     accuracy: f64,
-    // The supply parameters came later: states saved before them decode with the defaults.
-    #[serde(default = "default_supply")]
     supply: i32,
-    #[serde(default)]
     supply_pressure_pa: f64,
-    #[serde(default = "default_groove_count")]
     groove_count: i32,
-    #[serde(default)]
     groove_angle_rad: f64,
-    #[serde(default = "default_groove_width")]
     groove_width_rad: f64,
-}
-
-fn default_supply() -> i32 {
-    SUPPLY_NONE
-}
-
-fn default_groove_count() -> i32 {
-    2
-}
-
-fn default_groove_width() -> f64 {
-    GROOVE_WIDTH_DEFAULT_RAD
+    ambient_pressure_pa: f64,
+    initial_fill: f64,
 }
 
 /// The film evaluated at the current inputs, if it has been since they last changed.
@@ -85,12 +70,24 @@ impl Failure {
     }
 }
 
+/// The five inputs together, as kept for the last accepted point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Inputs {
+    e_m: [f64; 2],
+    v_m_s: [f64; 2],
+    omega_rad_s: f64,
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct JournalBearing {
     parameters: Parameters,
     e_m: [f64; 2],
     v_m_s: [f64; 2],
     omega_rad_s: f64,
+    /// The inputs of the last accepted point: those the last completed fmi2DoStep evaluated
+    /// (the initial inputs until then). A discarded step returns the inputs to them, so that
+    /// the outputs a master reads after fmi2Discard are those of a film that exists.
+    accepted: Inputs,
     /// Built from the parameters on first use and kept (the Finite model's warm start).
     film: Option<Film>,
     /// Not serialized: recomputed on demand after deserialization.
@@ -120,17 +117,24 @@ impl Default for JournalBearing {
                 groove_count: 0,
                 groove_angle_rad: 0.0,
                 groove_width_rad: 0.0,
+                ambient_pressure_pa: 0.0,
+                initial_fill: 0.0,
             },
             e_m: [0.0; 2],
             v_m_s: [0.0; 2],
             omega_rad_s: 0.0,
+            accepted: Inputs {
+                e_m: [0.0; 2],
+                v_m_s: [0.0; 2],
+                omega_rad_s: 0.0,
+            },
             film: None,
             evaluation: Evaluation::Stale,
         };
         for variable in VARIABLES {
             let written = match variable.ty {
                 VarType::Real { start: Some(v), .. } => model.set_real(variable.vr, v),
-                VarType::Integer { start: Some(v) } => model.set_integer(variable.vr, v),
+                VarType::Integer { start: Some(v), .. } => model.set_integer(variable.vr, v),
                 VarType::Enumeration { start: Some(v), .. } => model.set_integer(variable.vr, v),
                 _ => Ok(()),
             };
@@ -139,10 +143,6 @@ impl Default for JournalBearing {
         model
     }
 }
-
-/// Largest `quadrature_points`: the rectangle rule costs one pass over them per evaluation
-/// (the paper uses 100), so a huge count would stall every step.
-const MAX_QUADRATURE_POINTS: usize = 100_000;
 
 /// An integer parameter as a count in `min..=max`.
 fn count(name: &'static str, value: i32, min: usize, max: usize) -> Result<usize, ParameterError> {
@@ -217,19 +217,30 @@ impl Parameters {
             "quadrature_points",
             self.quadrature_points,
             1,
-            MAX_QUADRATURE_POINTS,
+            MAX_QUADRATURE_POINTS as usize,
         )?;
-        // The mesh size limit is the Finite model's (FiniteOptions::validate below).
-        let n_theta = count("n_theta", self.n_theta, 4, usize::MAX)?;
-        let n_z = count("n_z", self.n_z, 4, usize::MAX)?;
+        // The mesh size limits are the Finite model's (FiniteOptions::validate below).
+        let n_theta = count("n_theta", self.n_theta, MIN_CELLS as usize, usize::MAX)?;
+        let n_z = count("n_z", self.n_z, MIN_CELLS as usize, usize::MAX)?;
         let quadrature = match self.quadrature {
             QUADRATURE_RECTANGLE => Quadrature::Rectangle { points },
             _ => Quadrature::Exact,
         };
         let cavitation = match self.cavitation {
             CAVITATION_CLIP => Cavitation::Clip,
+            CAVITATION_MASS_CONSERVING => Cavitation::MassConserving,
             _ => Cavitation::Reynolds,
         };
+        // The short-bearing closed forms have no cells to carry a film content in: silently
+        // running them algebraic would hand out a film history that does not exist.
+        if cavitation == Cavitation::MassConserving && self.model != MODEL_FINITE {
+            return Err(ParameterError::new(
+                "cavitation",
+                self.cavitation,
+                "mass_conserving needs model = finite (the short-bearing models have no film \
+                 content to carry)",
+            ));
+        }
         let mesh = match self.mesh {
             MESH_UNIFORM => FiniteMesh::Uniform,
             MESH_PAPER => FiniteMesh::Paper,
@@ -242,6 +253,8 @@ impl Parameters {
             mesh,
             accuracy: self.accuracy,
             supply: self.supply()?,
+            ambient_pressure_pa: self.ambient_pressure_pa,
+            initial_fill: self.initial_fill,
             ..FiniteOptions::default()
         };
         finite.validate().map_err(parameter_error)?;
@@ -258,7 +271,7 @@ impl Parameters {
     fn supply(&self) -> Result<Supply, ParameterError> {
         let grooves = Supply::AxialGrooves {
             pressure_pa: self.supply_pressure_pa,
-            count: count("groove_count", self.groove_count, 1, 8)?,
+            count: count("groove_count", self.groove_count, 1, MAX_GROOVES as usize)?,
             angle_rad: self.groove_angle_rad,
             width_rad: self.groove_width_rad,
         };
@@ -287,6 +300,25 @@ fn check_finite(values: &[(&str, f64)]) -> Result<(), String> {
 }
 
 impl JournalBearing {
+    fn inputs(&self) -> Inputs {
+        Inputs {
+            e_m: self.e_m,
+            v_m_s: self.v_m_s,
+            omega_rad_s: self.omega_rad_s,
+        }
+    }
+
+    /// Back to the inputs of the last accepted point (after a discarded step).
+    fn return_to_accepted(&mut self) {
+        let accepted = self.accepted;
+        if accepted != self.inputs() {
+            self.e_m = accepted.e_m;
+            self.v_m_s = accepted.v_m_s;
+            self.omega_rad_s = accepted.omega_rad_s;
+            self.evaluation = Evaluation::Stale;
+        }
+    }
+
     fn kinematics(&self) -> Kinematics {
         Kinematics::new(self.e_m, self.v_m_s, self.omega_rad_s)
     }
@@ -382,5 +414,8 @@ fn check_output(o: &FilmOutput) -> Result<(), String> {
         ("power_loss", o.power_loss_w),
         ("side_flow", o.side_flow_m3_s),
         ("supply_flow", o.supply_flow_m3_s),
+        ("film_volume", o.film_volume_m3),
+        ("cavitated_area_fraction", o.cavitated_area_fraction),
+        ("p_max_angle", o.p_max_angle_rad),
     ])
 }

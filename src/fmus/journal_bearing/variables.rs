@@ -1,8 +1,9 @@
 //! The JournalBearing variable table (docs/fmus.md): names, value references, units,
 //! start values. The start values are the paper's bearing (Table 2) with L/D = 0.5.
 
-use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable};
+use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable, POSITIVE};
 use crate::fmus::declare::*;
+use crate::physics::{MAX_ACCURACY, MIN_ACCURACY};
 
 // Parameters.
 pub const D: ValueRef = 1;
@@ -22,6 +23,8 @@ pub const SUPPLY_PRESSURE: ValueRef = 14;
 pub const GROOVE_COUNT: ValueRef = 15;
 pub const GROOVE_ANGLE: ValueRef = 16;
 pub const GROOVE_WIDTH: ValueRef = 17;
+pub const AMBIENT_PRESSURE: ValueRef = 18;
+pub const INITIAL_FILL: ValueRef = 19;
 // Inputs.
 pub const E_X: ValueRef = 20;
 pub const E_Y: ValueRef = 21;
@@ -49,6 +52,9 @@ pub const FRICTION_TORQUE: ValueRef = 55;
 pub const POWER_LOSS: ValueRef = 56;
 pub const SIDE_FLOW: ValueRef = 57;
 pub const SUPPLY_FLOW: ValueRef = 58;
+pub const FILM_VOLUME: ValueRef = 59;
+pub const CAVITATED_AREA_FRACTION: ValueRef = 60;
+pub const P_MAX_ANGLE: ValueRef = 61;
 
 // Enumeration values (FMI enumeration items start at 1).
 pub const MODEL_SOMMERFELD: i32 = 1;
@@ -59,6 +65,7 @@ pub const QUADRATURE_EXACT: i32 = 1;
 pub const QUADRATURE_RECTANGLE: i32 = 2;
 pub const CAVITATION_REYNOLDS: i32 = 1;
 pub const CAVITATION_CLIP: i32 = 2;
+pub const CAVITATION_MASS_CONSERVING: i32 = 3;
 pub const MESH_ADAPTIVE: i32 = 1;
 pub const MESH_UNIFORM: i32 = 2;
 pub const MESH_PAPER: i32 = 3;
@@ -125,6 +132,11 @@ const CAVITATION_TYPE: EnumType = EnumType {
             value: CAVITATION_CLIP,
             description: "Linear solve, then negative pressures set to zero",
         },
+        EnumItem {
+            name: "mass_conserving",
+            value: CAVITATION_MASS_CONSERVING,
+            description: "Jakobsson-Floberg-Olsson film: p >= 0 and a film fraction 0 <= theta <= 1 per cell with p (1 - theta) = 0; the film content is a state that fmi2DoStep advances, so the outputs depend on the step history; K and C are the linearisation at fixed film content (model = finite only)",
+        },
     ],
 };
 
@@ -174,17 +186,36 @@ const SUPPLY_TYPE: EnumType = EnumType {
 
 const E_ONLY: &[ValueRef] = &[E_X, E_Y];
 
+/// Largest `quadrature_points`: the rectangle rule costs one pass over them per evaluation
+/// (the paper uses 100), so a huge count would stall every step.
+pub const MAX_QUADRATURE_POINTS: i32 = 100_000;
+/// Fewest cells of the finite model in either direction.
+pub const MIN_CELLS: i32 = 4;
+/// Most axial cells (the finite model's axial eigenproblem is dense in ⌈n_z/2⌉ ≤ 1024); the
+/// product with n_theta is limited too (the message says so), which a range cannot express.
+pub const MAX_N_Z: i32 = 2048;
+pub const MAX_GROOVES: i32 = 8;
+/// Typical input magnitudes (FMI `nominal`, for a master's error scaling): e of the order of
+/// the default clearance, v of the order of c·omega, omega the paper's crank speed.
+const E_NOMINAL_M: f64 = 20e-6;
+const OMEGA_NOMINAL_RAD_S: f64 = 250.0;
+const V_NOMINAL_M_S: f64 = E_NOMINAL_M * OMEGA_NOMINAL_RAD_S;
+
 pub const VARIABLES: &[Variable] = &[
-    real_parameter("D", D, Some(&M), 0.020, "Journal diameter"),
-    real_parameter("L", L, Some(&M), 0.010, "Bearing length"),
-    real_parameter("c", C, Some(&M), 20e-6, "Radial clearance"),
+    real_parameter("D", D, Some(&M), 0.020, "Journal diameter")
+    .real_range(Some(POSITIVE), None),
+    real_parameter("L", L, Some(&M), 0.010, "Bearing length")
+    .real_range(Some(POSITIVE), None),
+    real_parameter("c", C, Some(&M), 20e-6, "Radial clearance")
+    .real_range(Some(POSITIVE), None),
     real_parameter(
         "mu",
         MU,
         Some(&PA_S),
         0.0117,
         "Dynamic viscosity of the lubricant",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     enum_parameter(
         "model",
         MODEL,
@@ -204,19 +235,22 @@ pub const VARIABLES: &[Variable] = &[
         QUADRATURE_POINTS,
         100,
         "Points of the rectangle rule (quadrature = rectangle)",
-    ),
+    )
+    .integer_range(Some(1), Some(MAX_QUADRATURE_POINTS)),
     integer_parameter(
         "n_theta",
         N_THETA,
         30,
         "Finite model, mesh = uniform or paper: cells around the circumference",
-    ),
+    )
+    .integer_range(Some(MIN_CELLS), None),
     integer_parameter(
         "n_z",
         N_Z,
         30,
         "Finite model, mesh = uniform or paper: cells along the axis",
-    ),
+    )
+    .integer_range(Some(MIN_CELLS), Some(MAX_N_Z)),
     enum_parameter(
         "cavitation",
         CAVITATION,
@@ -237,7 +271,8 @@ pub const VARIABLES: &[Variable] = &[
         None,
         0.01,
         "Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1",
-    ),
+    )
+    .real_range(Some(MIN_ACCURACY), Some(MAX_ACCURACY)),
     enum_parameter(
         "supply",
         SUPPLY,
@@ -251,13 +286,15 @@ pub const VARIABLES: &[Variable] = &[
         Some(&PA),
         0.0,
         "Finite model: gauge pressure of the oil supply, >= 0 (ignored by the short-bearing models)",
-    ),
+    )
+    .real_range(Some(0.0), None),
     integer_parameter(
         "groove_count",
         GROOVE_COUNT,
         2,
         "Finite model, supply = axial_grooves: number of equally spaced grooves, 1..8 (ignored by the short-bearing models)",
-    ),
+    )
+    .integer_range(Some(1), Some(MAX_GROOVES)),
     real_parameter(
         "groove_angle",
         GROOVE_ANGLE,
@@ -271,27 +308,49 @@ pub const VARIABLES: &[Variable] = &[
         Some(&RAD),
         GROOVE_WIDTH_DEFAULT_RAD,
         "Finite model, supply = axial_grooves: angular width of each groove, > 0, grooves may not overlap (ignored by the short-bearing models)",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
+    real_parameter(
+        "ambient_pressure",
+        AMBIENT_PRESSURE,
+        Some(&PA),
+        0.0,
+        "Finite model: gauge pressure at both ends of the bearing, >= 0 (about 1e5 for ends open to the atmosphere; ignored by the short-bearing models)",
+    )
+    .real_range(Some(0.0), None),
+    real_parameter(
+        "initial_fill",
+        INITIAL_FILL,
+        None,
+        1.0,
+        "Finite model, cavitation = mass_conserving: film fraction of every cell at the start and after fmi2Reset, 0 to 1 (1: a full film)",
+    )
+    .real_range(Some(0.0), Some(1.0)),
     input(
         "e_x",
         E_X,
         &M,
         "Journal centre minus bearing centre, X (bearing frame)",
-    ),
+    )
+    .nominal(E_NOMINAL_M),
     input(
         "e_y",
         E_Y,
         &M,
         "Journal centre minus bearing centre, Y (bearing frame)",
-    ),
-    input("v_x", V_X, &M_PER_S, "de_x/dt"),
-    input("v_y", V_Y, &M_PER_S, "de_y/dt"),
+    )
+    .nominal(E_NOMINAL_M),
+    input("v_x", V_X, &M_PER_S, "de_x/dt")
+    .nominal(V_NOMINAL_M_S),
+    input("v_y", V_Y, &M_PER_S, "de_y/dt")
+    .nominal(V_NOMINAL_M_S),
     input(
         "omega",
         OMEGA,
         &RAD_PER_S,
         "Journal angular velocity relative to the bearing, counter-clockwise positive",
-    ),
+    )
+    .nominal(OMEGA_NOMINAL_RAD_S),
     output(
         "F_x",
         F_X,
@@ -371,6 +430,27 @@ pub const VARIABLES: &[Variable] = &[
         INPUTS,
         "Finite model: oil flow entering through the supply; equals side_flow in a steady state (0 with supply = none and for the short-bearing models)",
     ),
+    output(
+        "film_volume",
+        FILM_VOLUME,
+        Some(&M3),
+        INPUTS,
+        "Oil volume in the clearance: mass_conserving, the film content carried by the steps (its change over a step is (supply_flow - side_flow) times the step); reynolds and clip, the cells with p > 0 counted full and the cavitated ones empty; short-bearing models, the full clearance",
+    ),
+    output(
+        "cavitated_area_fraction",
+        CAVITATED_AREA_FRACTION,
+        None,
+        INPUTS,
+        "Fraction of the bearing surface that is cavitated: mass_conserving, the cells with film fraction < 1; reynolds and clip, the cells with p = 0; 0 for sommerfeld, 0.5 for gumbel and dynamic",
+    ),
+    output(
+        "p_max_angle",
+        P_MAX_ANGLE,
+        Some(&RAD),
+        INPUTS,
+        "Where the film pressure is largest (p_max), counter-clockwise from +X",
+    ),
 ];
 
 const DOCUMENTATION: &str = r#"<h2>Conventions</h2>
@@ -388,12 +468,26 @@ positive.</li>
 </ul>
 <h2>Behaviour</h2>
 <ul>
-<li>The bearing is algebraic: outputs are a direct function of the inputs (declared in
-ModelStructure). They are evaluated lazily when an output is read after an input changed, and
-in fmi2DoStep; K and C only when one of them or a directional derivative is asked for.</li>
-<li>A film collapse (eps &gt;= 1) or a non-finite input makes fmi2DoStep return fmi2Discard, and
-reading an output then returns fmi2Error; the log message names the value. Restore an earlier
-FMU state (fmi2SetFMUstate) to continue.</li>
+<li>With every cavitation option but mass_conserving the bearing is algebraic: outputs are a
+direct function of the inputs (declared in ModelStructure). They are evaluated lazily when an
+output is read after an input changed, and in fmi2DoStep; K and C only when one of them or a
+directional derivative is asked for.</li>
+<li>With <code>cavitation = mass_conserving</code> (model = finite only; refused by
+fmi2ExitInitializationMode otherwise) the film content (a film fraction per cell) is a state:
+it starts at <code>initial_fill</code>, and fmi2DoStep(t, h) advances it over the step from the
+inputs set before the call, the inputs at t (e extrapolated with v over the step, v and omega
+held). The outputs at a communication point are those of the current content with the current
+inputs, so they depend on the step history as well as on the inputs ModelStructure lists.
+film_volume changes over a step by (supply_flow - side_flow) times the step. K and C are the
+linearisation of the force at fixed film content (the content does not respond within an
+instant). fmi2GetFMUstate/fmi2SetFMUstate and the serialized state carry the content;
+fmi2Reset puts it back to initial_fill.</li>
+<li>A film collapse (eps &gt;= 1) or a non-finite input makes fmi2DoStep return fmi2Discard;
+the log message names the value. The instance then keeps the last accepted point: its inputs
+(those of the last completed fmi2DoStep, or the initial ones before the first) and the outputs
+they give, which fmi2GetReal answers with fmi2Warning saying so. fmi2GetRealStatus
+(fmi2LastSuccessfulTime), fmi2GetBooleanStatus and fmi2Terminate answer fmi2OK. Restore an
+earlier FMU state (fmi2SetFMUstate) or reset to continue.</li>
 <li>Parameters are fixed; bad values are rejected by fmi2ExitInitializationMode with a message.</li>
 <li>Oil supply (finite model only; the short-bearing models ignore it): <code>supply</code> =
 none (periodic film), max_film_line (p = supply_pressure on the axial line through the maximum
@@ -413,9 +507,10 @@ pub const INFO: ModelInfo = ModelInfo {
     model_name: "JournalBearing",
     model_identifier: "JournalBearing",
     guid: "{3f9c1b7a-2e64-4d58-b0a3-7c15e9d2f461}",
-    description: "Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal's motion",
+    description: "Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal's motion (with cavitation = mass_conserving the film content is a state carried by the steps)",
     units: &[
-        &M, &M_PER_S, &RAD, &RAD_PER_S, &N, &N_PER_M, &N_S_PER_M, &PA, &PA_S, &W, &N_M, &M3_PER_S,
+        &M, &M_PER_S, &RAD, &RAD_PER_S, &N, &N_PER_M, &N_S_PER_M, &PA, &PA_S, &W, &N_M, &M3,
+        &M3_PER_S,
     ],
     enum_types: &[&FILM_MODEL, &QUADRATURE_TYPE, &CAVITATION_TYPE, &MESH_TYPE, &SUPPLY_TYPE],
     variables: VARIABLES,

@@ -1,7 +1,7 @@
 //! The SliderCrank variable table (docs/fmus.md). Start values are the paper's
 //! mechanism (Table 1), free crank from 250 rad/s, gravity along the slider axis.
 
-use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable};
+use crate::fmi2::{DefaultExperiment, EnumItem, EnumType, ModelInfo, ValueRef, Variable, POSITIVE};
 use crate::fmus::declare::*;
 
 // Parameters.
@@ -111,45 +111,54 @@ pub const VARIABLES: &[Variable] = &[
         Some(&M),
         0.0508,
         "Crank length r",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     real_parameter(
         "rod_length",
         ROD_LENGTH,
         Some(&M),
         0.2032,
         "Connecting-rod length l",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     real_parameter(
         "rod_com",
         ROD_COM,
         Some(&M),
         0.0508,
         "Rod centre of mass from the crank pin",
-    ),
+    )
+    .real_range(Some(0.0), None),
     real_parameter(
         "crank_inertia",
         CRANK_INERTIA,
         Some(&KG_M2),
         0.006,
         "Crank inertia about the pivot",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     real_parameter(
         "rod_inertia",
         ROD_INERTIA,
         Some(&KG_M2),
         0.010,
         "Rod inertia about its centre of mass",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     real_parameter(
         "crank_mass",
         CRANK_MASS,
         Some(&KG),
         0.80,
         "Crank mass (centre of mass at the pivot)",
-    ),
-    real_parameter("rod_mass", ROD_MASS, Some(&KG), 1.36, "Connecting-rod mass"),
-    real_parameter("slider_mass", SLIDER_MASS, Some(&KG), 0.91, "Slider mass"),
-    real_parameter("g", G, Some(&M_PER_S2), 9.81, "Gravitational acceleration"),
+    )
+    .real_range(Some(POSITIVE), None),
+    real_parameter("rod_mass", ROD_MASS, Some(&KG), 1.36, "Connecting-rod mass")
+        .real_range(Some(POSITIVE), None),
+    real_parameter("slider_mass", SLIDER_MASS, Some(&KG), 0.91, "Slider mass")
+        .real_range(Some(POSITIVE), None),
+    real_parameter("g", G, Some(&M_PER_S2), 9.81, "Gravitational acceleration")
+        .real_range(Some(0.0), None),
     enum_parameter(
         "gravity_direction",
         GRAVITY_DIRECTION,
@@ -172,7 +181,8 @@ pub const VARIABLES: &[Variable] = &[
         1e-8,
         "Relative tolerance of the internal stiff integrator (a tolerance given to \
          fmi2SetupExperiment with toleranceDefined replaces it)",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     real_parameter(
         "clearance",
         CLEARANCE,
@@ -181,7 +191,8 @@ pub const VARIABLES: &[Variable] = &[
         "Radial clearance of the pin joint (set it to the bearing's c): the scale of the \
          integrator's absolute tolerances, tolerance*clearance on e and \
          tolerance*clearance*max(|crank_speed_0|, 1 rad/s) on v",
-    ),
+    )
+    .real_range(Some(POSITIVE), None),
     input(
         "F_x",
         F_X,
