@@ -247,8 +247,16 @@ fn bearing_outputs_after_a_discard_are_those_of_the_last_accepted_point_unread_b
     let output = |name: &str| after[names.iter().position(|v| v.0 == name).unwrap()];
     let [f_x, f_y] = gumbel_force_n(0.5, 250.0);
     // The closed form and the model's exact integrals agree to round-off.
-    assert!((output("F_x") - f_x).abs() < 1e-9 * f_x.abs(), "F_x {} vs {f_x}", output("F_x"));
-    assert!((output("F_y") - f_y).abs() < 1e-9 * f_y.abs(), "F_y {} vs {f_y}", output("F_y"));
+    assert!(
+        (output("F_x") - f_x).abs() < 1e-9 * f_x.abs(),
+        "F_x {} vs {f_x}",
+        output("F_x")
+    );
+    assert!(
+        (output("F_y") - f_y).abs() < 1e-9 * f_y.abs(),
+        "F_y {} vs {f_y}",
+        output("F_y")
+    );
     assert_eq!(output("eps"), 0.5);
     // The inputs read back are the accepted ones too.
     let (_, e_x) = s.get_all(&[s.vr("e_x")]);

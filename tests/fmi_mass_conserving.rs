@@ -211,19 +211,34 @@ fn fmu_states_carry_the_film() {
     let bytes = s.serialize();
     let at_state = film_volume(&s);
     let first = march(&s, 20, 20);
-    assert_ne!(film_volume(&s), at_state, "the steps after the state moved the film");
+    assert_ne!(
+        film_volume(&s),
+        at_state,
+        "the steps after the state moved the film"
+    );
 
     s.set_state(state);
-    assert_eq!(film_volume(&s), at_state, "fmi2SetFMUstate restored the film");
+    assert_eq!(
+        film_volume(&s),
+        at_state,
+        "fmi2SetFMUstate restored the film"
+    );
     let again = march(&s, 20, 20);
-    assert_eq!(first, again, "the same steps from the restored state, bit for bit");
+    assert_eq!(
+        first, again,
+        "the same steps from the restored state, bit for bit"
+    );
     s.free_state(state);
 
     let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.9).unwrap();
     let (status, errors) = fresh.restore(&bytes);
     fresh.ok(status, &format!("deserialize ({errors:?})"));
     assert_eq!(film_volume(&fresh), at_state);
-    assert_eq!(march(&fresh, 20, 20), first, "a fresh instance from the bytes, bit for bit");
+    assert_eq!(
+        march(&fresh, 20, 20),
+        first,
+        "a fresh instance from the bytes, bit for bit"
+    );
 }
 
 /// fmi2Reset puts the film back to initial_fill: after a run and a reset, the instance reads
@@ -276,7 +291,9 @@ fn a_discard_keeps_the_last_accepted_film() {
     assert_eq!(status_name(s.step(STEP_S, STEP_S)), "fmi2Discard");
     let discards = s.messages(fmi2Status_fmi2Discard);
     assert!(
-        discards.iter().any(|m| m.contains("eps") && m.contains("last accepted point")),
+        discards
+            .iter()
+            .any(|m| m.contains("eps") && m.contains("last accepted point")),
         "{discards:?}"
     );
 
@@ -295,9 +312,7 @@ fn a_discard_keeps_the_last_accepted_film() {
     let lib = &s.fmu.lib;
     let mut time_s = f64::NAN;
     s.ok(
-        unsafe {
-            lib.fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time_s)
-        },
+        unsafe { lib.fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time_s) },
         "fmi2GetRealStatus",
     );
     assert_eq!(time_s, STEP_S, "the discarded step committed nothing");
@@ -325,7 +340,11 @@ fn bad_inputs_and_steps_are_refused_by_name() {
     ] {
         set_inputs(&s, [0.3 * C_M, 0.0, 0.0, 0.0, 250.0]);
         s.set_real(name, value);
-        assert_eq!(status_name(s.step(0.0, STEP_S)), "fmi2Discard", "{name} = {value}");
+        assert_eq!(
+            status_name(s.step(0.0, STEP_S)),
+            "fmi2Discard",
+            "{name} = {value}"
+        );
         let discards = s.messages(fmi2Status_fmi2Discard);
         assert!(
             discards.last().is_some_and(|m| m.contains(expected)),

@@ -119,7 +119,10 @@ fn check_fixture(identifier: &str, make: fn(&Session), restored: fn(&Session)) {
     fresh.ok(status, &format!("deserialize the fixture ({errors:?})"));
     restored(&fresh);
     // (b) What was restored serializes to the fixture again: nothing was dropped or misread.
-    assert!(fresh.serialize() == fixture, "{identifier}: the restored fixture re-serializes differently");
+    assert!(
+        fresh.serialize() == fixture,
+        "{identifier}: the restored fixture re-serializes differently"
+    );
 }
 
 #[test]

@@ -371,14 +371,18 @@ fn range(v: &Variable) -> String {
         VarType::Real {
             min, max, nominal, ..
         } => (min.map(text), max.map(text), nominal),
-        VarType::Integer { min, max, .. } => (
-            min.map(|m| m.to_string()),
-            max.map(|m| m.to_string()),
-            None,
-        ),
+        VarType::Integer { min, max, .. } => {
+            (min.map(|m| m.to_string()), max.map(|m| m.to_string()), None)
+        }
         _ => (None, None, None),
     };
-    let positive = matches!(v.ty, VarType::Real { min: Some(POSITIVE), .. });
+    let positive = matches!(
+        v.ty,
+        VarType::Real {
+            min: Some(POSITIVE),
+            ..
+        }
+    );
     let open = if positive { "(" } else { "[" };
     let mut out = match (min, max) {
         (Some(low), Some(high)) => format!("{open}{low}, {high}]"),
