@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table in src/fmus by `cargo xtask xml`; do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{3f9c1b7a-2e64-4d58-b0a3-7c15e9d2f461}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion" version="0.1.0" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="JournalBearing" guid="{3f9c1b7a-2e64-4d58-b0a3-7c15e9d2f461}" description="Hydrodynamic journal bearing: film force, dynamic coefficients and losses from the journal&apos;s motion (with cavitation = mass_conserving the film content is a state carried by the steps)" version="0.1.0" generationTool="lubejoint 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="JournalBearing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -36,6 +36,9 @@
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
     <Unit name="m3/s">
       <BaseUnit m="3" s="-1"/>
     </Unit>
@@ -59,6 +62,7 @@
       <Enumeration>
         <Item name="reynolds" value="1" description="p &gt;= 0 complementarity (Swift-Stieber / Reynolds condition)"/>
         <Item name="clip" value="2" description="Linear solve, then negative pressures set to zero"/>
+        <Item name="mass_conserving" value="3" description="Jakobsson-Floberg-Olsson film: p &gt;= 0 and a film fraction 0 &lt;= theta &lt;= 1 per cell with p (1 - theta) = 0; the film content is a state that fmi2DoStep advances, so the outputs depend on the step history; K and C are the linearisation at fixed film content (model = finite only)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Mesh" description="Cell layout of the finite model">
@@ -155,144 +159,170 @@
       <Real unit="rad" min="2.2250738585072014e-308" start="0.3490658503988659"/>
     </ScalarVariable>
     <!-- index 18 -->
+    <ScalarVariable name="ambient_pressure" valueReference="18" description="Finite model: gauge pressure at both ends of the bearing, &gt;= 0 (about 1e5 for ends open to the atmosphere; ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="initial_fill" valueReference="19" description="Finite model, cavitation = mass_conserving: film fraction of every cell at the start and after fmi2Reset, 0 to 1 (1: a full film)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
     <ScalarVariable name="e_x" valueReference="20" description="Journal centre minus bearing centre, X (bearing frame)" causality="input" variability="continuous">
       <Real unit="m" nominal="2e-5" start="0.0"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 21 -->
     <ScalarVariable name="e_y" valueReference="21" description="Journal centre minus bearing centre, Y (bearing frame)" causality="input" variability="continuous">
       <Real unit="m" nominal="2e-5" start="0.0"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 22 -->
     <ScalarVariable name="v_x" valueReference="22" description="de_x/dt" causality="input" variability="continuous">
       <Real unit="m/s" nominal="0.005" start="0.0"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 23 -->
     <ScalarVariable name="v_y" valueReference="23" description="de_y/dt" causality="input" variability="continuous">
       <Real unit="m/s" nominal="0.005" start="0.0"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 24 -->
     <ScalarVariable name="omega" valueReference="24" description="Journal angular velocity relative to the bearing, counter-clockwise positive" causality="input" variability="continuous">
       <Real unit="rad/s" nominal="250.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 25 -->
     <ScalarVariable name="F_x" valueReference="40" description="Force of the film on the journal, X" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 26 -->
     <ScalarVariable name="F_y" valueReference="41" description="Force of the film on the journal, Y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 27 -->
     <ScalarVariable name="eps" valueReference="42" description="Eccentricity ratio |e|/c" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 28 -->
     <ScalarVariable name="h_min" valueReference="43" description="Minimum film thickness c(1 - eps)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 29 -->
     <ScalarVariable name="p_max" valueReference="44" description="Largest film pressure (gauge)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 30 -->
     <ScalarVariable name="theta_1" valueReference="45" description="Start of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 31 -->
     <ScalarVariable name="theta_2" valueReference="46" description="End of the positive-pressure zone, counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 32 -->
     <ScalarVariable name="K_xx" valueReference="47" description="Stiffness -dF_x/de_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 33 -->
     <ScalarVariable name="K_xy" valueReference="48" description="Stiffness -dF_x/de_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 34 -->
     <ScalarVariable name="K_yx" valueReference="49" description="Stiffness -dF_y/de_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 35 -->
     <ScalarVariable name="K_yy" valueReference="50" description="Stiffness -dF_y/de_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 36 -->
     <ScalarVariable name="C_xx" valueReference="51" description="Damping -dF_x/dv_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 37 -->
     <ScalarVariable name="C_xy" valueReference="52" description="Damping -dF_x/dv_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 38 -->
     <ScalarVariable name="C_yx" valueReference="53" description="Damping -dF_y/dv_x" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 39 -->
     <ScalarVariable name="C_yy" valueReference="54" description="Damping -dF_y/dv_y" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 40 -->
     <ScalarVariable name="friction_torque" valueReference="55" description="Viscous torque of the film on the journal about its axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 41 -->
     <ScalarVariable name="power_loss" valueReference="56" description="Power dissipated in the film by shear" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 42 -->
     <ScalarVariable name="side_flow" valueReference="57" description="Oil flow leaving the film through both ends (net; the short-bearing models through their pressure zone)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 43 -->
     <ScalarVariable name="supply_flow" valueReference="58" description="Finite model: oil flow entering through the supply; equals side_flow in a steady state (0 with supply = none and for the short-bearing models)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="film_volume" valueReference="59" description="Oil volume in the clearance: mass_conserving, the film content carried by the steps (its change over a step is (supply_flow - side_flow) times the step); reynolds and clip, the cells with p &gt; 0 counted full and the cavitated ones empty; short-bearing models, the full clearance" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m3"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="cavitated_area_fraction" valueReference="60" description="Fraction of the bearing surface that is cavitated: mass_conserving, the cells with film fraction &lt; 1; reynolds and clip, the cells with p = 0; 0 for sommerfeld, 0.5 for gumbel and dynamic" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="p_max_angle" valueReference="61" description="Where the film pressure is largest (p_max), counter-clockwise from +X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="23" dependencies="18 19 20 21 22"/>
-      <Unknown index="24" dependencies="18 19 20 21 22"/>
-      <Unknown index="25" dependencies="18 19"/>
-      <Unknown index="26" dependencies="18 19"/>
-      <Unknown index="27" dependencies="18 19 20 21 22"/>
-      <Unknown index="28" dependencies="18 19 20 21 22"/>
-      <Unknown index="29" dependencies="18 19 20 21 22"/>
-      <Unknown index="30" dependencies="18 19 20 21 22"/>
-      <Unknown index="31" dependencies="18 19 20 21 22"/>
-      <Unknown index="32" dependencies="18 19 20 21 22"/>
-      <Unknown index="33" dependencies="18 19 20 21 22"/>
-      <Unknown index="34" dependencies="18 19 20 21 22"/>
-      <Unknown index="35" dependencies="18 19 20 21 22"/>
-      <Unknown index="36" dependencies="18 19 20 21 22"/>
-      <Unknown index="37" dependencies="18 19 20 21 22"/>
-      <Unknown index="38" dependencies="18 19 20 21 22"/>
-      <Unknown index="39" dependencies="18 19 20 21 22"/>
-      <Unknown index="40" dependencies="18 19 20 21 22"/>
-      <Unknown index="41" dependencies="18 19 20 21 22"/>
+      <Unknown index="25" dependencies="20 21 22 23 24"/>
+      <Unknown index="26" dependencies="20 21 22 23 24"/>
+      <Unknown index="27" dependencies="20 21"/>
+      <Unknown index="28" dependencies="20 21"/>
+      <Unknown index="29" dependencies="20 21 22 23 24"/>
+      <Unknown index="30" dependencies="20 21 22 23 24"/>
+      <Unknown index="31" dependencies="20 21 22 23 24"/>
+      <Unknown index="32" dependencies="20 21 22 23 24"/>
+      <Unknown index="33" dependencies="20 21 22 23 24"/>
+      <Unknown index="34" dependencies="20 21 22 23 24"/>
+      <Unknown index="35" dependencies="20 21 22 23 24"/>
+      <Unknown index="36" dependencies="20 21 22 23 24"/>
+      <Unknown index="37" dependencies="20 21 22 23 24"/>
+      <Unknown index="38" dependencies="20 21 22 23 24"/>
+      <Unknown index="39" dependencies="20 21 22 23 24"/>
+      <Unknown index="40" dependencies="20 21 22 23 24"/>
+      <Unknown index="41" dependencies="20 21 22 23 24"/>
+      <Unknown index="42" dependencies="20 21 22 23 24"/>
+      <Unknown index="43" dependencies="20 21 22 23 24"/>
+      <Unknown index="44" dependencies="20 21 22 23 24"/>
+      <Unknown index="45" dependencies="20 21 22 23 24"/>
+      <Unknown index="46" dependencies="20 21 22 23 24"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
