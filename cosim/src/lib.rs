@@ -8,6 +8,7 @@
 //! through their `.fmu` files, by variable and enumeration-item names from their
 //! modelDescription.xml.
 
+pub mod case_file;
 pub mod master;
 pub mod raw_host;
 pub mod study;

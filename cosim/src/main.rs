@@ -3,11 +3,11 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::parser::ValueSource;
+use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use lubejoint::mechanism::{CrankDrive, GravityDirection};
-use lubejoint::physics::{Cavitation, FiniteMesh, Quadrature, MAX_ACCURACY, MIN_ACCURACY};
+use lubejoint_cosim::case_file::{self, FilmModelName};
 use lubejoint_cosim::master::{write_csv, Coupling};
 use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
 
@@ -29,8 +29,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run one case and write its time series (sampled at uniform crank angle) to a CSV file.
+    /// Run one case and write its time series (sampled at uniform crank angle) to a CSV file
+    /// and its cycle summary beside it (RUN.summary.json). The case comes from --case FILE
+    /// (docs/cases.md), else the paper's case; --set and the other flags override it.
     Run(RunArgs),
+    /// Write the paper's case as a commented starting case file.
+    NewCase(NewCaseArgs),
     /// Reproduce the paper's study: every model at every L/D through the FMUs, the global
     /// errors (Tables 3-8), run times (Table 9) and figures, written to results/.
     Reproduce(ReproduceArgs),
@@ -130,6 +134,23 @@ enum CavitationArg {
     Reynolds,
     /// Solve the linear problem, then zero negative pressures
     Clip,
+    /// Mass-conserving film (JFO) with a film content carried between steps (newer FMUs)
+    MassConserving,
+}
+
+#[derive(Args)]
+struct NewCaseArgs {
+    /// The case file to write
+    file: PathBuf,
+    /// Film model
+    #[arg(long, value_enum, default_value = "dynamic")]
+    model: ModelArg,
+    /// L/D of the paper's bearing (L = L/D x 20 mm)
+    #[arg(long, default_value_t = 0.5)]
+    ld: f64,
+    /// Overwrite FILE if it exists
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -168,8 +189,19 @@ enum GravityArg {
     Off,
 }
 
+/// The flags below --set each override one case-file key when given on the command line
+/// (their defaults are the paper's case, the starting point without --case).
 #[derive(Args)]
 struct RunArgs {
+    /// The case file (TOML: [bearing], [mechanism], [run]; see docs/cases.md and
+    /// `cosim new-case`)
+    #[arg(long)]
+    case: Option<PathBuf>,
+    /// Override one case-file key, TABLE.KEY=VALUE (e.g. bearing.c=10e-6,
+    /// mechanism.crank_speed_0=-250, run.outputs=["K","C"]); repeat for more; applied after the
+    /// file, before the flags below
+    #[arg(long = "set", value_name = "TABLE.KEY=VALUE")]
+    set: Vec<String>,
     /// Film model of the piston-pin bearing
     #[arg(long, value_enum, default_value = "dynamic")]
     model: ModelArg,
@@ -213,8 +245,8 @@ struct RunArgs {
     /// Crank drive
     #[arg(long, value_enum, default_value = "free")]
     drive: DriveArg,
-    /// Initial (free) or constant crank speed [rad/s]
-    #[arg(long, default_value_t = 250.0)]
+    /// Initial (free) or constant crank speed [rad/s]; negative: clockwise
+    #[arg(long, default_value_t = 250.0, allow_negative_numbers = true)]
     crank_speed: f64,
     /// Direction of gravity (9.81 m/s^2)
     #[arg(long, value_enum, default_value = "along-x")]
@@ -228,7 +260,8 @@ struct RunArgs {
     /// The mechanism FMU
     #[arg(long, default_value = "fmu-build/SliderCrank.fmu")]
     crank_fmu: PathBuf,
-    /// CSV file to write (columns time,q,e_x,e_y,v_x,v_y,F_x,F_y,h_min,eps,omega,q_dot; SI)
+    /// CSV file to write (one column per FMU variable, SI; see docs/cases.md); the cycle
+    /// summary goes to the same stem + .summary.json
     #[arg(long)]
     out: PathBuf,
 }
@@ -259,76 +292,97 @@ fn positive(name: &str, value: f64) -> Result<(), String> {
     }
 }
 
+/// A value-enum flag's name as the FMU's enumeration item (`constant-speed` → `constant_speed`).
+fn item<T: ValueEnum>(value: &T) -> String {
+    let name = value
+        .to_possible_value()
+        .expect("no skipped variants")
+        .get_name()
+        .replace('-', "_");
+    format!("\"{name}\"")
+}
+
 impl RunArgs {
-    fn case(&self) -> Result<Case, String> {
-        positive("ld", self.ld)?;
-        positive("revolutions", self.revolutions)?;
-        positive("step", self.step)?;
-        positive("coupling-rtol", self.coupling_rtol)?;
-        positive("rtol", self.rtol)?;
-        positive("crank-speed", self.crank_speed)?;
-        if self.points_per_rev == 0 {
-            return Err("--points-per-rev must be at least 1".into());
+    /// The case-file overrides of the flags given on the command line, in order, and the
+    /// L/D of --ld (L = L/D × D, with D from the case), if given.
+    fn flag_overrides(&self, matches: &ArgMatches) -> (Vec<String>, Option<f64>) {
+        let given = |id: &str| matches.value_source(id) == Some(ValueSource::CommandLine);
+        let path = |p: &Path| format!("{:?}", p.display().to_string());
+        let flags: Vec<(&str, &str, String)> = vec![
+            ("model", "bearing.model", item(&self.model)),
+            ("cavitation", "bearing.cavitation", item(&self.cavitation)),
+            ("mesh", "bearing.mesh", item(&self.mesh)),
+            ("accuracy", "bearing.accuracy", format!("{:?}", self.accuracy)),
+            ("cells", "bearing.n_theta", self.cells.0.to_string()),
+            ("cells", "bearing.n_z", self.cells.1.to_string()),
+            ("quadrature", "bearing.quadrature", item(&self.quadrature)),
+            ("rectangle_points", "bearing.quadrature_points", self.rectangle_points.to_string()),
+            ("revolutions", "run.revolutions", format!("{:?}", self.revolutions)),
+            ("coupling", "run.coupling", item(&self.coupling)),
+            ("step", "run.step", format!("{:?}", self.step)),
+            ("coupling_rtol", "run.rtol", format!("{:?}", self.coupling_rtol)),
+            ("rtol", "mechanism.tolerance", format!("{:?}", self.rtol)),
+            ("drive", "mechanism.drive", item(&self.drive)),
+            ("crank_speed", "mechanism.crank_speed_0", format!("{:?}", self.crank_speed)),
+            ("gravity", "mechanism.gravity_direction", item(&self.gravity)),
+            ("points_per_rev", "run.samples_per_revolution", self.points_per_rev.to_string()),
+            ("bearing_fmu", "run.bearing_fmu", path(&self.bearing_fmu)),
+            ("crank_fmu", "run.crank_fmu", path(&self.crank_fmu)),
+        ];
+        let mut overrides: Vec<String> = self.set.clone();
+        overrides.extend(
+            flags
+                .into_iter()
+                .filter(|(id, _, _)| given(id))
+                .map(|(_, key, value)| format!("{key}={value}")),
+        );
+        (overrides, given("ld").then_some(self.ld))
+    }
+
+    fn case(&self, matches: &ArgMatches) -> Result<Case, String> {
+        if matches.value_source("ld") == Some(ValueSource::CommandLine) {
+            positive("ld", self.ld)?;
         }
-        if self.rectangle_points == 0 {
-            return Err("--rectangle-points must be at least 1".into());
+        let text = match &self.case {
+            Some(path) => std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read the case file {}: {e}", path.display()))?,
+            None => case_file::paper_case_text(FilmModelName::Dynamic, 0.5),
+        };
+        let (mut overrides, ld) = self.flag_overrides(matches);
+        let error = |e: case_file::CaseError| e.to_string();
+        if let Some(ld) = ld {
+            let (file, _) = case_file::parse(&text, &overrides).map_err(error)?;
+            let diameter_m = file.bearing.diameter_m.unwrap_or(0.020);
+            overrides.push(format!("bearing.L={:?}", ld * diameter_m));
         }
-        let mut case = Case::paper(self.model.into(), self.ld);
-        case.quadrature = match self.quadrature {
-            QuadratureArg::Exact => Quadrature::Exact,
-            QuadratureArg::Rectangle => Quadrature::Rectangle {
-                points: self.rectangle_points,
-            },
-        };
-        if !(MIN_ACCURACY..=MAX_ACCURACY).contains(&self.accuracy) {
-            return Err(format!(
-                "--accuracy must be in [{MIN_ACCURACY:e}, {MAX_ACCURACY}], got {}",
-                self.accuracy
-            ));
-        }
-        case.finite.mesh = match self.mesh {
-            MeshArg::Adaptive => FiniteMesh::Adaptive,
-            MeshArg::Uniform => FiniteMesh::Uniform,
-            MeshArg::Paper => FiniteMesh::Paper,
-        };
-        case.finite.accuracy = self.accuracy;
-        case.finite.n_theta = self.cells.0;
-        case.finite.n_z = self.cells.1;
-        case.finite.cavitation = match self.cavitation {
-            CavitationArg::Reynolds => Cavitation::Reynolds,
-            CavitationArg::Clip => Cavitation::Clip,
-        };
-        case.revolutions = self.revolutions;
-        case.coupling = match self.coupling {
-            CouplingArg::Zoh => CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: self.step }),
-            CouplingArg::Linearized => {
-                let mut coupling = Coupling::linearized_default();
-                if let Coupling::Linearized { rtol, .. } = &mut coupling {
-                    *rtol = self.coupling_rtol;
-                }
-                CaseCoupling::Fmi(coupling)
-            }
-            CouplingArg::Monolithic => CaseCoupling::Monolithic,
-        };
-        case.integrator_rtol = self.rtol;
-        case.mechanism.drive = match self.drive {
-            DriveArg::Free => CrankDrive::Free {
-                initial_speed_rad_s: self.crank_speed,
-            },
-            DriveArg::ConstantSpeed => CrankDrive::ConstantSpeed {
-                speed_rad_s: self.crank_speed,
-            },
-        };
-        case.mechanism.gravity_direction = match self.gravity {
-            GravityArg::AlongX => GravityDirection::AlongX,
-            GravityArg::MinusY => GravityDirection::MinusY,
-            GravityArg::Off => GravityDirection::Off,
-        };
-        case.points_per_revolution = self.points_per_rev;
-        case.bearing_fmu = self.bearing_fmu.clone();
-        case.crank_fmu = self.crank_fmu.clone();
+        let (_, case) = case_file::parse(&text, &overrides).map_err(error)?;
         Ok(case)
     }
+}
+
+fn new_case(args: &NewCaseArgs) -> Result<(), String> {
+    positive("ld", args.ld)?;
+    if args.file.exists() && !args.force {
+        return Err(format!(
+            "{} exists: pass --force to overwrite it",
+            args.file.display()
+        ));
+    }
+    let model = match args.model {
+        ModelArg::Sommerfeld => FilmModelName::Sommerfeld,
+        ModelArg::Gumbel => FilmModelName::Gumbel,
+        ModelArg::Dynamic => FilmModelName::Dynamic,
+        ModelArg::Finite => FilmModelName::Finite,
+    };
+    std::fs::write(&args.file, case_file::paper_case_text(model, args.ld))
+        .map_err(|e| format!("cannot write {}: {e}", args.file.display()))?;
+    eprintln!("case written to {}", args.file.display());
+    Ok(())
+}
+
+/// The summary's path: the time series' stem + `.summary.json`, beside it.
+fn summary_path(out: &Path) -> PathBuf {
+    out.with_extension("summary.json")
 }
 
 /// A bar over simulated time; indicatif hides it when stderr is not a terminal.
@@ -342,8 +396,8 @@ fn progress_bar(end_s: f64) -> ProgressBar {
     bar
 }
 
-fn run(args: &RunArgs) -> Result<(), String> {
-    let case = args.case()?;
+fn run(args: &RunArgs, matches: &ArgMatches) -> Result<(), String> {
+    let case = args.case(matches)?;
     let end_s = case.end_time_s();
     let bar = progress_bar(end_s);
     let mut progress = |t: f64| bar.set_position((1000.0 * t / end_s) as u64);
@@ -351,13 +405,21 @@ fn run(args: &RunArgs) -> Result<(), String> {
     bar.finish_and_clear();
     let result = result?;
     write_csv(&args.out, &result.samples).map_err(|e| e.to_string())?;
+    let summary = study::summary::summarize(&result.samples);
+    let json = serde_json::to_string_pretty(&summary).expect("numbers and strings only");
+    let summary_file = summary_path(&args.out);
+    std::fs::write(&summary_file, json + "\n")
+        .map_err(|e| format!("cannot write {}: {e}", summary_file.display()))?;
+    print!("{}", summary.table());
     let reversals = result
         .force_reversals
         .map_or(String::new(), |n| format!(", {n} force reversals"));
     eprintln!(
-        "{} samples written to {} ({} steps, {} force evaluations{reversals}, {:.2} s wall)",
+        "{} samples written to {}, the cycle summary to {} ({} steps, {} force \
+         evaluations{reversals}, {:.2} s wall)",
         result.samples.len(),
         args.out.display(),
+        summary_file.display(),
         result.steps,
         result.force_evaluations,
         result.wall_s
@@ -447,9 +509,17 @@ fn bench(args: &BenchArgs) -> Result<(), String> {
 
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     let outcome = match &cli.command {
-        Command::Run(args) => run(args),
+        Command::Run(args) => run(
+            args,
+            matches.subcommand_matches("run").expect("the run subcommand"),
+        ),
+        Command::NewCase(args) => new_case(args),
         Command::Reproduce(args) => reproduce(args),
         Command::Bench(args) => bench(args),
     };

@@ -3,6 +3,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use super::engineering::EngineeringWiring;
 use super::slave::{Slave, StepOutcome};
 use super::{CommunicationPoint, MasterError};
 
@@ -52,6 +53,16 @@ const ZOH_ADVICE: &str = "a held force is explicit in the squeeze-film damping: 
 const LINEARIZED_ADVICE: &str = "it did so even with the smallest communication step \
      (the film cannot carry this load: check the bearing parameters)";
 
+/// Whether the crank angle `q_rad` has reached `end_q_rad` (signed: a reversed crank's angle
+/// decreases toward a negative end).
+fn reached(q_rad: f64, end_q_rad: f64) -> bool {
+    if end_q_rad.is_sign_negative() {
+        q_rad <= end_q_rad
+    } else {
+        q_rad >= end_q_rad
+    }
+}
+
 /// Value references resolved once, so the step loop works with numbers only.
 struct Wiring {
     crank_out: Vec<u32>,
@@ -62,6 +73,7 @@ struct Wiring {
     crank_force: Vec<u32>,
     crank_linear: Option<Vec<u32>>,
     crank_omega_terms: Option<Vec<u32>>,
+    engineering: EngineeringWiring,
 }
 
 impl Wiring {
@@ -94,6 +106,7 @@ impl Wiring {
             crank_force: crank.real_refs(&FORCE)?,
             crank_linear,
             crank_omega_terms,
+            engineering: EngineeringWiring::new(bearing)?,
         })
     }
 }
@@ -227,8 +240,14 @@ impl<'a> Coupler<'a> {
         })
     }
 
-    fn point(t_s: f64, kin: &CrankOutputs, film: &BearingOutputs) -> CommunicationPoint {
-        CommunicationPoint {
+    /// The point to record; the bearing holds the inputs `kin`.
+    fn point(
+        &mut self,
+        t_s: f64,
+        kin: &CrankOutputs,
+        film: &BearingOutputs,
+    ) -> Result<CommunicationPoint, MasterError> {
+        Ok(CommunicationPoint {
             t_s,
             q_rad: kin.q,
             q_dot_rad_s: kin.q_dot,
@@ -238,7 +257,8 @@ impl<'a> Coupler<'a> {
             force_n: film.force,
             eps: film.eps,
             h_min_m: film.h_min,
-        }
+            film: self.wiring.engineering.read(self.bearing)?,
+        })
     }
 
     fn collapse(&self, t_s: f64, kin: &CrankOutputs, advice: &'static str) -> MasterError {
@@ -261,10 +281,10 @@ impl<'a> Coupler<'a> {
         let mut t = 0.0;
         let mut kin = self.crank_outputs()?;
         let mut film = self.bearing_outputs(&kin)?;
-        record(Self::point(t, &kin, &film));
+        record(self.point(t, &kin, &film)?);
         let steps = (end_s / step_s).ceil() as usize;
         for n in 0..steps {
-            if kin.q >= end_q_rad {
+            if reached(kin.q, end_q_rad) {
                 break;
             }
             let h = (end_s - t).min(step_s);
@@ -285,7 +305,7 @@ impl<'a> Coupler<'a> {
             let next_film = self.bearing_outputs(&kin)?;
             self.note_step(h, &film, &next_film);
             film = next_film;
-            record(Self::point(t, &kin, &film));
+            record(self.point(t, &kin, &film)?);
         }
         Ok(())
     }
@@ -320,8 +340,8 @@ impl<'a> Coupler<'a> {
         let mut h = initial_step_s.min(max_step_s);
         let mut kin = self.crank_outputs()?;
         let mut film = self.bearing_outputs(&kin)?;
-        record(Self::point(t, &kin, &film));
-        while t < end_s && kin.q < end_q_rad {
+        record(self.point(t, &kin, &film)?);
+        while t < end_s && !reached(kin.q, end_q_rad) {
             h = h.min(end_s - t);
             let d_force_d_omega = self.force_per_omega(&omega_refs)?;
             self.crank.save_state()?;
@@ -385,7 +405,7 @@ impl<'a> Coupler<'a> {
             };
             kin = next_kin;
             film = next_film;
-            record(Self::point(t, &kin, &film));
+            record(self.point(t, &kin, &film)?);
             // Never below min_step_s: a forced step's large error would otherwise shrink the
             // next ones without bound (tests: 12 million steps down to 5e-11 s).
             h = (h * factor).clamp(min_step_s, max_step_s);

@@ -2,6 +2,7 @@
 //! only (the `fmi` crate's importer), with the couplings of docs/theory.md section 4.
 
 mod coupling;
+mod engineering;
 mod output;
 mod sampling;
 mod slave;
@@ -11,6 +12,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector2;
 
 pub use coupling::{Coupling, CouplingStats};
+pub use engineering::EngineeringOutputs;
 pub use output::write_csv;
 pub use sampling::CrankAngleSampler;
 pub use slave::{Slave, StepOutcome};
@@ -76,6 +78,7 @@ pub struct CommunicationPoint {
     pub force_n: Vector2<f64>,
     pub eps: f64,
     pub h_min_m: f64,
+    pub film: EngineeringOutputs,
 }
 
 /// A parameter value to set by name before initialisation.
@@ -99,6 +102,8 @@ pub struct CoSimulationSetup {
     /// The run ends at this time [s] or when the crank angle reaches `end_crank_angle_rad`,
     /// whichever comes first.
     pub end_time_s: f64,
+    /// Signed: negative for a crank turning clockwise (the angle decreases from 0); ±∞ to end
+    /// on time alone. Its sign also sets the direction of the crank-angle sampling.
     pub end_crank_angle_rad: f64,
     pub points_per_revolution: usize,
 }
@@ -154,7 +159,10 @@ pub fn run(
         &setup.bearing_parameters,
         end_s,
     )?;
-    let mut sampler = CrankAngleSampler::new(setup.points_per_revolution);
+    let mut sampler = CrankAngleSampler::new(
+        setup.points_per_revolution,
+        setup.end_crank_angle_rad.is_sign_negative(),
+    );
     let mut record = |point: CommunicationPoint| {
         progress(point.t_s);
         sampler.push(point);
@@ -200,7 +208,8 @@ pub fn run(
     bearing.terminate()?;
     let mut samples = sampler.samples;
     // The last communication step may overshoot the end angle; keep the samples before it.
-    samples.retain(|p| p.q_rad <= setup.end_crank_angle_rad * (1.0 + 1e-12));
+    let end = setup.end_crank_angle_rad;
+    samples.retain(|p| p.q_rad * end.signum() <= end.abs() * (1.0 + 1e-12));
     Ok(CoSimulationResult { samples, stats })
 }
 

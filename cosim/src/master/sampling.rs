@@ -5,9 +5,12 @@ use std::f64::consts::TAU;
 
 use super::CommunicationPoint;
 
-/// Emits one sample each time the crank angle passes q0 + 2πk/N.
+/// Emits one sample each time the crank angle passes q0 + 2πk/N (q0 − 2πk/N for a crank
+/// turning clockwise).
 pub struct CrankAngleSampler {
     points_per_revolution: usize,
+    /// +1 or −1: the sense in which the crank angle advances.
+    direction: f64,
     next_index: u64,
     origin_rad: Option<f64>,
     previous: Option<CommunicationPoint>,
@@ -15,9 +18,10 @@ pub struct CrankAngleSampler {
 }
 
 impl CrankAngleSampler {
-    pub fn new(points_per_revolution: usize) -> Self {
+    pub fn new(points_per_revolution: usize, clockwise: bool) -> Self {
         Self {
             points_per_revolution: points_per_revolution.max(1),
+            direction: if clockwise { -1.0 } else { 1.0 },
             next_index: 0,
             origin_rad: None,
             previous: None,
@@ -26,7 +30,8 @@ impl CrankAngleSampler {
     }
 
     fn angle(&self, index: u64) -> f64 {
-        self.origin_rad.unwrap_or(0.0) + TAU * index as f64 / self.points_per_revolution as f64
+        self.origin_rad.unwrap_or(0.0)
+            + self.direction * TAU * index as f64 / self.points_per_revolution as f64
     }
 
     /// Feeds the next communication point (in time order).
@@ -37,7 +42,10 @@ impl CrankAngleSampler {
             self.next_index = 1;
             return;
         };
-        while self.angle(self.next_index) <= point.q_rad && point.q_rad > previous.q_rad {
+        let d = self.direction;
+        while d * self.angle(self.next_index) <= d * point.q_rad
+            && d * point.q_rad > d * previous.q_rad
+        {
             let target = self.angle(self.next_index);
             self.samples.push(interpolate(&previous, &point, target));
             self.next_index += 1;
@@ -84,6 +92,7 @@ fn interpolate(a: &CommunicationPoint, b: &CommunicationPoint, target: f64) -> C
     out.omega_rad_s = lerp(a.omega_rad_s, b.omega_rad_s);
     out.eps = lerp(a.eps, b.eps);
     out.h_min_m = lerp(a.h_min_m, b.h_min_m);
+    out.film = a.film.interpolate(&b.film, s);
     out
 }
 
@@ -103,6 +112,7 @@ mod tests {
             force_n: Vector2::zeros(),
             eps: 0.0,
             h_min_m: 0.0,
+            film: Default::default(),
         }
     }
 
@@ -110,7 +120,7 @@ mod tests {
     fn samples_a_uniformly_accelerating_crank_at_exact_angles() {
         // q(t) = t + t²/2 is a cubic's special case, so Hermite interpolation is exact: the
         // crossing time of q = θ solves t² + 2t − 2θ = 0, t = −1 + √(1 + 2θ).
-        let mut sampler = CrankAngleSampler::new(8);
+        let mut sampler = CrankAngleSampler::new(8, false);
         let dt = 0.05;
         for n in 0..=400 {
             let t = n as f64 * dt;

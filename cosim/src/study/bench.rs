@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use super::{run_case, Case, CaseCoupling, ModelChoice};
 use crate::master::{Coupling, MasterError};
+use lubejoint::physics::BearingGeometry;
 
 /// What to measure.
 #[derive(Debug, Clone)]
@@ -71,7 +72,7 @@ pub fn benchmark(
             for (name, coupling) in couplings() {
                 let mut case = options.template.clone();
                 case.model = model;
-                case.length_to_diameter = ld;
+                case.geometry = BearingGeometry::paper(ld);
                 case.coupling = coupling;
                 let row = BenchRow {
                     model,

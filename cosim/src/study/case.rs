@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use crate::master::{self, CoSimulationSetup, Coupling, Parameter};
 use lubejoint::mechanism::{CrankDrive, GravityDirection, Parameters};
-use lubejoint::physics::{Cavitation, FilmSpec, FiniteMesh, FiniteOptions, Quadrature, Supply};
+use lubejoint::physics::{
+    BearingGeometry, Cavitation, FilmSpec, FiniteMesh, FiniteOptions, Quadrature, Supply,
+};
 
 /// Which film model, as the CLI and the FMU's `model` enumeration name them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -46,16 +48,29 @@ pub enum CaseCoupling {
 #[derive(Debug, Clone)]
 pub struct Case {
     pub model: ModelChoice,
-    pub length_to_diameter: f64,
+    /// D, L, c and μ.
+    pub geometry: BearingGeometry,
     pub quadrature: Quadrature,
     pub finite: FiniteOptions,
+    /// Bearing parameters set by name after all the others, for FMU options the physics of
+    /// this build does not model (a newer FMU's `ambient_pressure`, `initial_fill`, the
+    /// `mass_conserving` cavitation): an FMU without them refuses the run with its message,
+    /// and a monolithic run refuses them.
+    pub extra_bearing_parameters: Vec<(String, Parameter)>,
+    /// Crank revolutions to simulate (ignored when `end_time_s` is set).
     pub revolutions: f64,
+    /// End the run at this time [s] instead of after `revolutions`.
+    pub end_time_s: Option<f64>,
     pub coupling: CaseCoupling,
     /// Relative tolerance of the mechanism's integrator.
     pub integrator_rtol: f64,
     /// The mechanism (paper's Table 1 by default), its gravity and crank drive.
     pub mechanism: Parameters,
     pub points_per_revolution: usize,
+    /// Write the K_xx … K_yy columns into the time series.
+    pub output_stiffness: bool,
+    /// Write the C_xx … C_yy columns into the time series.
+    pub output_damping: bool,
     pub bearing_fmu: PathBuf,
     pub crank_fmu: PathBuf,
 }
@@ -65,14 +80,18 @@ impl Case {
     pub fn paper(model: ModelChoice, length_to_diameter: f64) -> Self {
         Self {
             model,
-            length_to_diameter,
+            geometry: BearingGeometry::paper(length_to_diameter),
             quadrature: Quadrature::Exact,
             finite: FiniteOptions::default(),
+            extra_bearing_parameters: Vec::new(),
             revolutions: 5.0,
+            end_time_s: None,
             coupling: CaseCoupling::Fmi(Coupling::linearized_default()),
             integrator_rtol: 1e-8,
             mechanism: Parameters::default(),
             points_per_revolution: 360,
+            output_stiffness: false,
+            output_damping: false,
             bearing_fmu: PathBuf::from("fmu-build/JournalBearing.fmu"),
             crank_fmu: PathBuf::from("fmu-build/SliderCrank.fmu"),
         }
@@ -90,14 +109,33 @@ impl Case {
         }
     }
 
-    /// Simulated time for the requested revolutions at the nominal crank speed [s].
+    /// L/D.
+    pub fn length_to_diameter(&self) -> f64 {
+        self.geometry.length_m / self.geometry.diameter_m
+    }
+
+    /// The simulated time: `end_time_s`, or the requested revolutions at the initial crank
+    /// speed [s].
     pub fn end_time_s(&self) -> f64 {
-        self.revolutions * std::f64::consts::TAU / self.mechanism.drive.initial_speed_rad_s()
+        self.end_time_s.unwrap_or_else(|| {
+            self.revolutions * std::f64::consts::TAU
+                / self.mechanism.drive.initial_speed_rad_s().abs()
+        })
+    }
+
+    /// The crank angle at which the run ends [rad]: signed like the crank speed, ±∞ when the
+    /// run ends on time.
+    pub fn end_crank_angle_rad(&self) -> f64 {
+        let sense = self.mechanism.drive.initial_speed_rad_s().signum();
+        match self.end_time_s {
+            Some(_) => sense * f64::INFINITY,
+            None => sense * self.revolutions * std::f64::consts::TAU,
+        }
     }
 
     /// The master's setup: FMU paths and parameters set by name (docs/fmus.md).
     pub fn cosimulation_setup(&self, coupling: Coupling) -> CoSimulationSetup {
-        let geometry = lubejoint::physics::BearingGeometry::paper(self.length_to_diameter);
+        let geometry = self.geometry;
         // Enumerations are set by item name: the FMUs' modelDescription.xml gives their values.
         let (quadrature, points) = match self.quadrature {
             Quadrature::Exact => ("exact", 100),
@@ -178,15 +216,20 @@ impl Case {
             // The scale of the crank's absolute tolerances on e and v: the bearing's clearance.
             real("clearance", geometry.clearance_m),
         ];
+        bearing.extend(self.extra_bearing_parameters.iter().cloned());
+        // A free crank slows down under load: stop on the crank angle, with time as a bound.
+        let end_time_s = match self.end_time_s {
+            Some(t) => t,
+            None => 2.0 * self.end_time_s(),
+        };
         CoSimulationSetup {
             bearing_fmu: self.bearing_fmu.clone(),
             crank_fmu: self.crank_fmu.clone(),
             bearing_parameters: bearing,
             crank_parameters: crank,
             coupling,
-            // A free crank slows down under load: stop on the crank angle, with time as a bound.
-            end_time_s: 2.0 * self.end_time_s(),
-            end_crank_angle_rad: self.revolutions * std::f64::consts::TAU,
+            end_time_s,
+            end_crank_angle_rad: self.end_crank_angle_rad(),
             points_per_revolution: self.points_per_revolution,
         }
     }

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use super::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 use crate::master::{Coupling, MasterError};
+use lubejoint::physics::BearingGeometry;
 
 /// The accuracy the study asks of a coupling: 0.5 % relative RMS in e.
 pub const REQUIRED_ORBIT_ERROR: f64 = 5e-3;
@@ -56,7 +57,7 @@ pub fn compare_couplings(
 ) -> Result<Vec<FidelityRow>, MasterError> {
     let mut case = template.clone();
     case.model = model;
-    case.length_to_diameter = ld;
+    case.geometry = BearingGeometry::paper(ld);
     let with = |coupling: CaseCoupling| Case {
         coupling,
         ..case.clone()

@@ -7,6 +7,7 @@ pub mod fidelity;
 pub mod paper;
 pub mod plots;
 mod reproduce;
+pub mod summary;
 
 pub use reproduce::{reproduce, StudyOptions};
 
@@ -37,7 +38,8 @@ pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult
 mod monolithic {
     use super::*;
     use lubejoint::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
-    use lubejoint::physics::{BearingGeometry, Film};
+    use crate::master::EngineeringOutputs;
+    use lubejoint::physics::{Film, FilmModel, Kinematics};
     use nalgebra::Vector2;
 
     /// The same case as one ODE with the film model inside (no FMI): the coupling reference.
@@ -46,12 +48,21 @@ mod monolithic {
         progress: &mut dyn FnMut(f64),
         start: Instant,
     ) -> Result<CaseResult, MasterError> {
-        let geometry = BearingGeometry::paper(case.length_to_diameter);
+        let geometry = case.geometry;
         let invalid = |e: &dyn std::fmt::Display| MasterError::Protocol(e.to_string());
+        if let Some((name, _)) = case.extra_bearing_parameters.first() {
+            return Err(MasterError::Protocol(format!(
+                "the monolithic coupling cannot use the bearing parameter '{name}' (its \
+                 physics is in the FMU only): use coupling = \"linearized\""
+            )));
+        }
         let mut film = Film::new(geometry, &case.film_spec()).map_err(|e| invalid(&e))?;
         let options = SimulationOptions {
-            end: End::Revolutions {
-                count: case.revolutions,
+            end: match case.end_time_s {
+                Some(t_end_s) => End::Time { t_end_s },
+                None => End::Revolutions {
+                    count: case.revolutions,
+                },
             },
             sampling: Sampling::CrankAngle {
                 points_per_revolution: case.points_per_revolution,
@@ -66,8 +77,19 @@ mod monolithic {
         };
         let series = simulate(&mut film, &case.mechanism, &options).map_err(|e| invalid(&e))?;
         progress(case.end_time_s());
+        // The engineering outputs at each sample, from the same film model at the recorded
+        // state (the monolithic run integrates the force only).
         let samples = (0..series.len())
-            .map(|i| master::CommunicationPoint {
+            .map(|i| -> Result<master::CommunicationPoint, MasterError> {
+                let kinematics = Kinematics::new(
+                    [series.e_x_m[i], series.e_y_m[i]],
+                    [series.v_x_m_s[i], series.v_y_m_s[i]],
+                    series.rod_angle_dot_rad_s[i],
+                );
+                let (output, coefficients) = film
+                    .evaluate_linearized(&kinematics)
+                    .map_err(|e| invalid(&e))?;
+                Ok(master::CommunicationPoint {
                 t_s: series.t_s[i],
                 q_rad: series.q_rad[i],
                 q_dot_rad_s: series.q_dot_rad_s[i],
@@ -77,8 +99,21 @@ mod monolithic {
                 force_n: Vector2::new(series.f_x_n[i], series.f_y_n[i]),
                 eps: series.eps[i],
                 h_min_m: series.h_min_m[i],
+                film: EngineeringOutputs {
+                    p_max_pa: output.p_max_pa,
+                    p_max_angle_rad: Some(output.p_max_angle_rad.rem_euclid(std::f64::consts::TAU)),
+                    friction_torque_n_m: output.friction_torque_n_m,
+                    power_loss_w: output.power_loss_w,
+                    side_flow_m3_s: output.side_flow_m3_s,
+                    supply_flow_m3_s: output.supply_flow_m3_s,
+                    film_volume_m3: None,
+                    cavitated_area_fraction: None,
+                    stiffness_n_m: coefficients.stiffness_n_m,
+                    damping_n_s_m: coefficients.damping_n_s_m,
+                },
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(CaseResult {
             samples,
             steps: series.stats.accepted_steps as usize,

@@ -130,7 +130,7 @@ pub fn reproduce(
             for &reference in references {
                 let mut case = options.template.clone();
                 case.model = model;
-                case.length_to_diameter = ld;
+                case.geometry = BearingGeometry::paper(ld);
                 let label = match reference {
                     Some(reference) => {
                         case.finite = reference.options(&options.template.finite);
@@ -156,7 +156,7 @@ pub fn reproduce(
             for reference in Reference::ALL {
                 let mut case = options.template.clone();
                 case.model = ModelChoice::Finite;
-                case.length_to_diameter = ld;
+                case.geometry = BearingGeometry::paper(ld);
                 case.finite = reference.options(&options.template.finite);
                 case.finite.circumferential_flow = false;
                 // The FMU does not expose this research option, so these runs are monolithic.
