@@ -8,7 +8,7 @@ use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand,
 use indicatif::{ProgressBar, ProgressStyle};
 
 use lubejoint_cosim::case_file::{self, FilmModelName};
-use lubejoint_cosim::master::{write_csv, Coupling};
+use lubejoint_cosim::master::{write_csv, Coupling, CsvColumns};
 use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
 
 #[derive(Parser)]
@@ -404,7 +404,11 @@ fn run(args: &RunArgs, matches: &ArgMatches) -> Result<(), String> {
     let result = study::run_case(&case, &mut progress).map_err(|e| e.to_string());
     bar.finish_and_clear();
     let result = result?;
-    write_csv(&args.out, &result.samples).map_err(|e| e.to_string())?;
+    let columns = CsvColumns {
+        stiffness: case.output_stiffness,
+        damping: case.output_damping,
+    };
+    write_csv(&args.out, &result.samples, columns).map_err(|e| e.to_string())?;
     let summary = study::summary::summarize(&result.samples);
     let json = serde_json::to_string_pretty(&summary).expect("numbers and strings only");
     let summary_file = summary_path(&args.out);

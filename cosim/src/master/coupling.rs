@@ -257,7 +257,9 @@ impl<'a> Coupler<'a> {
             force_n: film.force,
             eps: film.eps,
             h_min_m: film.h_min,
-            film: self.wiring.engineering.read(self.bearing)?,
+            film: self.wiring
+                .engineering
+                .read(self.bearing, film.stiffness, film.damping)?,
         })
     }
 

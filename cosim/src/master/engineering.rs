@@ -6,21 +6,13 @@ use nalgebra::Matrix2;
 use super::slave::Slave;
 use super::MasterError;
 
-/// Outputs every JournalBearing FMU declares.
-const REQUIRED: [&str; 13] = [
+/// Outputs every JournalBearing FMU declares (K and C come with the coupling's own read).
+const REQUIRED: [&str; 5] = [
     "p_max",
     "friction_torque",
     "power_loss",
     "side_flow",
     "supply_flow",
-    "K_xx",
-    "K_xy",
-    "K_yx",
-    "K_yy",
-    "C_xx",
-    "C_xy",
-    "C_yx",
-    "C_yy",
 ];
 
 /// Outputs of newer FMUs, read when the FMU declares them.
@@ -117,8 +109,13 @@ impl EngineeringWiring {
         })
     }
 
-    /// The bearing's outputs for the inputs it holds.
-    pub fn read(&self, bearing: &mut Slave) -> Result<EngineeringOutputs, MasterError> {
+    /// The bearing's outputs for the inputs it holds, with the K and C the coupling read.
+    pub fn read(
+        &self,
+        bearing: &mut Slave,
+        stiffness_n_m: Matrix2<f64>,
+        damping_n_s_m: Matrix2<f64>,
+    ) -> Result<EngineeringOutputs, MasterError> {
         let mut y = vec![0.0; self.refs.len()];
         bearing.get_reals(&self.refs, &mut y)?;
         if let Some(bad) = y.iter().position(|v| !v.is_finite()) {
@@ -143,8 +140,8 @@ impl EngineeringWiring {
             supply_flow_m3_s: y[4],
             film_volume_m3,
             cavitated_area_fraction,
-            stiffness_n_m: Matrix2::new(y[5], y[6], y[7], y[8]),
-            damping_n_s_m: Matrix2::new(y[9], y[10], y[11], y[12]),
+            stiffness_n_m,
+            damping_n_s_m,
         })
     }
 }

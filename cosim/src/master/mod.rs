@@ -13,7 +13,7 @@ use nalgebra::Vector2;
 
 pub use coupling::{Coupling, CouplingStats};
 pub use engineering::EngineeringOutputs;
-pub use output::write_csv;
+pub use output::{attitude_rad, csv_header, write_csv, CsvColumns};
 pub use sampling::CrankAngleSampler;
 pub use slave::{Slave, StepOutcome};
 

@@ -247,6 +247,7 @@ mod tests {
                     force_n: e * 1e3,
                     eps: 0.0,
                     h_min_m: 0.0,
+                    film: Default::default(),
                 }
             })
             .collect()
@@ -303,6 +304,7 @@ mod tests {
                         force_n: nalgebra::Vector2::zeros(),
                         eps: 0.0,
                         h_min_m: 0.0,
+                        film: Default::default(),
                     }
                 })
                 .collect()

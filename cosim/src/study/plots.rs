@@ -271,6 +271,7 @@ mod tests {
                     force_n: Vector2::new(100.0 * q.sin(), 10.0 * q.cos()),
                     eps: 0.5,
                     h_min_m: 10e-6,
+                    film: Default::default(),
                 }
             })
             .collect();
