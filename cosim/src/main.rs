@@ -264,6 +264,11 @@ struct RunArgs {
     /// summary goes to the same stem + .summary.json
     #[arg(long)]
     out: PathBuf,
+    /// Also write the run's figures beside the CSV (h_min, p_max and power loss over crank
+    /// angle, and pressure maps at the largest p_max and the thinnest film, for the last
+    /// revolution)
+    #[arg(long)]
+    plots: bool,
 }
 
 fn parse_cells(text: &str) -> Result<(usize, usize), String> {
@@ -410,11 +415,17 @@ fn run(args: &RunArgs, matches: &ArgMatches) -> Result<(), String> {
     };
     write_csv(&args.out, &result.samples, columns).map_err(|e| e.to_string())?;
     let summary = study::summary::summarize(&result.samples);
-    let json = serde_json::to_string_pretty(&summary).expect("numbers and strings only");
     let summary_file = summary_path(&args.out);
-    std::fs::write(&summary_file, json + "\n")
+    summary
+        .write_json(&summary_file)
         .map_err(|e| format!("cannot write {}: {e}", summary_file.display()))?;
     print!("{}", summary.table());
+    if args.plots {
+        let paths = study::pressure_map::run_figures(&args.out, &case, &result.samples)?;
+        for path in paths {
+            eprintln!("figure written to {}", path.display());
+        }
+    }
     let reversals = result
         .force_reversals
         .map_or(String::new(), |n| format!(", {n} force reversals"));

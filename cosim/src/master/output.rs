@@ -1,7 +1,9 @@
 //! CSV output of a run, written so that a failed run never leaves a file that looks complete.
 //!
-//! Each column is named after the FMU variable it comes from, its unit in brackets
-//! (`e_x [m]`); `attitude` is the one derived column.
+//! Each column is named after the FMU variable it comes from (`attitude` is the one derived
+//! column); the line after the header gives each column's unit as a `#` comment, so that
+//! readers that skip comments (numpy's `genfromtxt`, pandas' `read_csv(comment="#")`) keep the
+//! bare names and numeric columns.
 
 use std::io::Write;
 use std::path::Path;
@@ -19,6 +21,9 @@ pub struct CsvColumns {
 
 type Value = fn(&CommunicationPoint) -> Option<f64>;
 
+/// A column: its name, its unit and how to read it from a point.
+type Column = (&'static str, &'static str, Value);
+
 /// The angle from the load line to the line of centres [rad], counter-clockwise positive: the
 /// load carried is −F (the film's force balances it). NaN-free: 0 when F or e vanishes.
 pub fn attitude_rad(point: &CommunicationPoint) -> f64 {
@@ -32,54 +37,54 @@ pub fn attitude_rad(point: &CommunicationPoint) -> f64 {
 
 /// Every column that may be written, header first; a column whose value is None at any sample
 /// (an output the FMU does not declare) is left out.
-fn all_columns(columns: CsvColumns) -> Vec<(&'static str, Value)> {
-    let mut all: Vec<(&'static str, Value)> = vec![
-        ("time [s]", |p| Some(p.t_s)),
-        ("q [rad]", |p| Some(p.q_rad)),
-        ("e_x [m]", |p| Some(p.e_m.x)),
-        ("e_y [m]", |p| Some(p.e_m.y)),
-        ("v_x [m/s]", |p| Some(p.v_m_s.x)),
-        ("v_y [m/s]", |p| Some(p.v_m_s.y)),
-        ("F_x [N]", |p| Some(p.force_n.x)),
-        ("F_y [N]", |p| Some(p.force_n.y)),
-        ("h_min [m]", |p| Some(p.h_min_m)),
-        ("eps [1]", |p| Some(p.eps)),
-        ("omega [rad/s]", |p| Some(p.omega_rad_s)),
-        ("q_dot [rad/s]", |p| Some(p.q_dot_rad_s)),
-        ("attitude [deg]", |p| Some(attitude_rad(p).to_degrees())),
-        ("p_max [Pa]", |p| Some(p.film.p_max_pa)),
-        ("p_max_angle [rad]", |p| p.film.p_max_angle_rad),
-        ("friction_torque [N.m]", |p| Some(p.film.friction_torque_n_m)),
-        ("power_loss [W]", |p| Some(p.film.power_loss_w)),
-        ("side_flow [m3/s]", |p| Some(p.film.side_flow_m3_s)),
-        ("supply_flow [m3/s]", |p| Some(p.film.supply_flow_m3_s)),
-        ("film_volume [m3]", |p| p.film.film_volume_m3),
-        ("cavitated_area_fraction [1]", |p| p.film.cavitated_area_fraction),
+fn all_columns(columns: CsvColumns) -> Vec<Column> {
+    let mut all: Vec<Column> = vec![
+        ("time", "s", |p| Some(p.t_s)),
+        ("q", "rad", |p| Some(p.q_rad)),
+        ("e_x", "m", |p| Some(p.e_m.x)),
+        ("e_y", "m", |p| Some(p.e_m.y)),
+        ("v_x", "m/s", |p| Some(p.v_m_s.x)),
+        ("v_y", "m/s", |p| Some(p.v_m_s.y)),
+        ("F_x", "N", |p| Some(p.force_n.x)),
+        ("F_y", "N", |p| Some(p.force_n.y)),
+        ("h_min", "m", |p| Some(p.h_min_m)),
+        ("eps", "1", |p| Some(p.eps)),
+        ("omega", "rad/s", |p| Some(p.omega_rad_s)),
+        ("q_dot", "rad/s", |p| Some(p.q_dot_rad_s)),
+        ("attitude", "deg", |p| Some(attitude_rad(p).to_degrees())),
+        ("p_max", "Pa", |p| Some(p.film.p_max_pa)),
+        ("p_max_angle", "rad", |p| p.film.p_max_angle_rad),
+        ("friction_torque", "N.m", |p| Some(p.film.friction_torque_n_m)),
+        ("power_loss", "W", |p| Some(p.film.power_loss_w)),
+        ("side_flow", "m3/s", |p| Some(p.film.side_flow_m3_s)),
+        ("supply_flow", "m3/s", |p| Some(p.film.supply_flow_m3_s)),
+        ("film_volume", "m3", |p| p.film.film_volume_m3),
+        ("cavitated_area_fraction", "1", |p| p.film.cavitated_area_fraction),
     ];
     if columns.stiffness {
-        all.extend::<[(&'static str, Value); 4]>([
-            ("K_xx [N/m]", |p| Some(p.film.stiffness_n_m[(0, 0)])),
-            ("K_xy [N/m]", |p| Some(p.film.stiffness_n_m[(0, 1)])),
-            ("K_yx [N/m]", |p| Some(p.film.stiffness_n_m[(1, 0)])),
-            ("K_yy [N/m]", |p| Some(p.film.stiffness_n_m[(1, 1)])),
+        all.extend::<[Column; 4]>([
+            ("K_xx", "N/m", |p| Some(p.film.stiffness_n_m[(0, 0)])),
+            ("K_xy", "N/m", |p| Some(p.film.stiffness_n_m[(0, 1)])),
+            ("K_yx", "N/m", |p| Some(p.film.stiffness_n_m[(1, 0)])),
+            ("K_yy", "N/m", |p| Some(p.film.stiffness_n_m[(1, 1)])),
         ]);
     }
     if columns.damping {
-        all.extend::<[(&'static str, Value); 4]>([
-            ("C_xx [N.s/m]", |p| Some(p.film.damping_n_s_m[(0, 0)])),
-            ("C_xy [N.s/m]", |p| Some(p.film.damping_n_s_m[(0, 1)])),
-            ("C_yx [N.s/m]", |p| Some(p.film.damping_n_s_m[(1, 0)])),
-            ("C_yy [N.s/m]", |p| Some(p.film.damping_n_s_m[(1, 1)])),
+        all.extend::<[Column; 4]>([
+            ("C_xx", "N.s/m", |p| Some(p.film.damping_n_s_m[(0, 0)])),
+            ("C_xy", "N.s/m", |p| Some(p.film.damping_n_s_m[(0, 1)])),
+            ("C_yx", "N.s/m", |p| Some(p.film.damping_n_s_m[(1, 0)])),
+            ("C_yy", "N.s/m", |p| Some(p.film.damping_n_s_m[(1, 1)])),
         ]);
     }
     all
 }
 
 /// The columns written for `samples`: headers and value functions.
-fn present_columns(samples: &[CommunicationPoint], columns: CsvColumns) -> Vec<(&'static str, Value)> {
+fn present_columns(samples: &[CommunicationPoint], columns: CsvColumns) -> Vec<Column> {
     all_columns(columns)
         .into_iter()
-        .filter(|(_, value)| samples.iter().all(|p| value(p).is_some()))
+        .filter(|(_, _, value)| samples.iter().all(|p| value(p).is_some()))
         .collect()
 }
 
@@ -87,9 +92,18 @@ fn present_columns(samples: &[CommunicationPoint], columns: CsvColumns) -> Vec<(
 pub fn csv_header(samples: &[CommunicationPoint], columns: CsvColumns) -> String {
     present_columns(samples, columns)
         .iter()
-        .map(|(name, _)| *name)
+        .map(|(name, _, _)| *name)
         .collect::<Vec<_>>()
         .join(",")
+}
+
+/// The units line under the header: `# ` then one unit per column (`1`: dimensionless).
+pub fn csv_units(samples: &[CommunicationPoint], columns: CsvColumns) -> String {
+    let units: Vec<&str> = present_columns(samples, columns)
+        .iter()
+        .map(|(_, unit, _)| *unit)
+        .collect();
+    format!("# {}", units.join(","))
 }
 
 /// Writes `samples` to `path` via a temporary file renamed into place on success.
@@ -109,10 +123,11 @@ pub fn write_csv(
     let result = (|| -> std::io::Result<()> {
         let mut file = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
         writeln!(file, "{}", csv_header(samples, columns))?;
+        writeln!(file, "{}", csv_units(samples, columns))?;
         for s in samples {
             let row: Vec<String> = present
                 .iter()
-                .map(|(_, value)| format!("{:.12e}", value(s).expect("present at every sample")))
+                .map(|(_, _, value)| format!("{:.12e}", value(s).expect("present at every sample")))
                 .collect();
             writeln!(file, "{}", row.join(","))?;
         }

@@ -6,6 +6,7 @@ pub mod errors;
 pub mod fidelity;
 pub mod paper;
 pub mod plots;
+pub mod pressure_map;
 mod reproduce;
 pub mod summary;
 

@@ -15,14 +15,34 @@ pub struct Curve<'a> {
     pub samples: &'a [CommunicationPoint],
 }
 
-const COLORS: [RGBColor; 6] = [
-    RGBColor(0, 0, 0),
-    RGBColor(214, 39, 40),
-    RGBColor(31, 119, 180),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
+/// How one curve is drawn: a colour of the Okabe–Ito palette (distinguishable with every
+/// common colour-vision deficiency) and a dash pattern, so that curves also differ in grey.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveStyle {
+    pub color: RGBColor,
+    /// Dash and gap lengths [px]; None: solid.
+    pub dash: Option<(u32, u32)>,
+}
+
+/// One style per curve of a figure, in order: colour and dash both differ from curve to curve.
+pub const STYLES: [CurveStyle; 7] = [
+    CurveStyle { color: RGBColor(0, 0, 0), dash: None },
+    CurveStyle { color: RGBColor(230, 159, 0), dash: Some((12, 6)) },
+    CurveStyle { color: RGBColor(86, 180, 233), dash: Some((4, 4)) },
+    CurveStyle { color: RGBColor(0, 158, 115), dash: Some((18, 5)) },
+    CurveStyle { color: RGBColor(0, 114, 178), dash: Some((8, 3)) },
+    CurveStyle { color: RGBColor(213, 94, 0), dash: Some((2, 3)) },
+    CurveStyle { color: RGBColor(204, 121, 167), dash: Some((24, 8)) },
 ];
+
+/// The clearance circle and other references: grey, solid, thin.
+const REFERENCE: CurveStyle = CurveStyle {
+    color: RGBColor(150, 150, 150),
+    dash: None,
+};
+
+/// Width of the legend panel beside the plot [px].
+const LEGEND_WIDTH: u32 = 230;
 
 /// Fonts are not compiled in: the first plot reads a TrueType font from the system
 /// (Debian's fonts-dejavu-core, which `cargo xtask` installs when missing).
@@ -32,7 +52,7 @@ const FONT_CANDIDATES: [&str; 3] = [
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
 ];
 
-fn ensure_font() -> Result<(), String> {
+pub(super) fn ensure_font() -> Result<(), String> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
@@ -77,14 +97,15 @@ fn crank_deg(p: &CommunicationPoint) -> f64 {
     p.q_rad.to_degrees().rem_euclid(360.0)
 }
 
-/// One legend entry: a colour and the polylines drawn in it.
+/// One legend entry: a style and the polylines drawn in it.
 struct Series<'a> {
     label: &'a str,
-    color: RGBColor,
+    style: CurveStyle,
     segments: Vec<Vec<(f64, f64)>>,
 }
 
-/// The one chart layout every figure uses: title, labelled axes, series and a legend.
+/// The one chart layout every figure uses: title, labelled axes, series, and the legend in a
+/// panel to the right of the plot so that it never hides data.
 fn line_chart(
     path: &Path,
     size: (u32, u32),
@@ -94,9 +115,10 @@ fn line_chart(
     series: Vec<Series>,
 ) -> PlotResult {
     ensure_font()?;
-    let root = BitMapBackend::new(path, size).into_drawing_area();
+    let root = BitMapBackend::new(path, (size.0 + LEGEND_WIDTH, size.1)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(&root)
+    let (plot, legend) = root.split_horizontally(size.0);
+    let mut chart = ChartBuilder::on(&plot)
         .caption(title, ("sans-serif", 22))
         .margin(12)
         .x_label_area_size(45)
@@ -109,25 +131,38 @@ fn line_chart(
         .y_desc(y_desc)
         .draw()
         .map_err(err)?;
-    for one in series {
-        let color = one.color;
-        for (k, points) in one.segments.into_iter().enumerate() {
-            let drawn = chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
-                .map_err(err)?;
-            if k == 0 {
-                drawn.label(one.label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+    for one in &series {
+        for points in &one.segments {
+            let stroke = one.style.color.stroke_width(2);
+            match one.style.dash {
+                None => chart.draw_series(LineSeries::new(points.iter().copied(), stroke)),
+                Some((dash, gap)) => chart.draw_series(DashedLineSeries::new(
+                    points.iter().copied(),
+                    dash,
+                    gap,
+                    stroke,
+                )),
             }
+            .map_err(err)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
+    for (k, one) in series.iter().enumerate() {
+        let y = 60 + 28 * k as i32;
+        let sample = vec![(8, y), (58, y)];
+        let stroke = one.style.color.stroke_width(2);
+        match one.style.dash {
+            None => legend.draw(&PathElement::new(sample, stroke)),
+            Some((dash, gap)) => legend.draw(&DashedPathElement::new(sample, dash, gap, stroke)),
+        }
         .map_err(err)?;
+        legend
+            .draw(&Text::new(
+                one.label.to_string(),
+                (66, y - 8),
+                ("sans-serif", 16).into_font().color(&BLACK),
+            ))
+            .map_err(err)?;
+    }
     root.present().map_err(err)
 }
 
@@ -159,7 +194,7 @@ fn against_crank_angle(
             }
             Series {
                 label: curve.label,
-                color: COLORS[i % COLORS.len()],
+                style: STYLES[i % STYLES.len()],
                 segments,
             }
         })
@@ -184,12 +219,12 @@ fn orbit(path: &Path, title: &str, clearance_m: f64, curves: &[Curve]) -> PlotRe
         .collect();
     let mut series = vec![Series {
         label: "clearance",
-        color: RGBColor(128, 128, 128),
+        style: REFERENCE,
         segments: vec![circle],
     }];
     series.extend(curves.iter().enumerate().map(|(i, curve)| Series {
         label: curve.label,
-        color: COLORS[i % COLORS.len()],
+        style: STYLES[i % STYLES.len()],
         segments: vec![curve
             .samples
             .iter()
@@ -230,7 +265,7 @@ pub fn figures_for_ratio(
     against_crank_angle(
         &paths[1],
         &format!("Minimum oil film thickness, L/D = {ld}"),
-        "h_min [um]",
+        "h_min [µm]",
         curves,
         &|p| p.h_min_m * 1e6,
     )?;
@@ -247,6 +282,43 @@ pub fn figures_for_ratio(
         "F_y [N]",
         curves,
         &|p| p.force_n.y,
+    )?;
+    Ok(paths.to_vec())
+}
+
+/// The engineering figures of one run or one L/D over crank angle: the thinnest film, the
+/// pressure peak and the power loss. `stem` prefixes the file names; returns their paths.
+pub fn engineering_figures(
+    dir: &Path,
+    stem: &str,
+    subtitle: &str,
+    curves: &[Curve],
+) -> Result<Vec<PathBuf>, String> {
+    let paths = [
+        dir.join(format!("{stem}_h_min.png")),
+        dir.join(format!("{stem}_p_max.png")),
+        dir.join(format!("{stem}_power_loss.png")),
+    ];
+    against_crank_angle(
+        &paths[0],
+        &format!("Minimum oil film thickness{subtitle}"),
+        "h_min [µm]",
+        curves,
+        &|p| p.h_min_m * 1e6,
+    )?;
+    against_crank_angle(
+        &paths[1],
+        &format!("Peak film pressure{subtitle}"),
+        "p_max [MPa]",
+        curves,
+        &|p| p.film.p_max_pa * 1e-6,
+    )?;
+    against_crank_angle(
+        &paths[2],
+        &format!("Film power loss{subtitle}"),
+        "power loss [W]",
+        curves,
+        &|p| p.film.power_loss_w,
     )?;
     Ok(paths.to_vec())
 }

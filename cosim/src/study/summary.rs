@@ -3,6 +3,7 @@
 
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -114,6 +115,20 @@ pub fn summarize(samples: &[CommunicationPoint]) -> CycleSummary {
 }
 
 impl CycleSummary {
+    /// Writes the summary as JSON to `path` via a temporary file renamed into place, so that a
+    /// failure never leaves a partial summary.
+    pub fn write_json(&self, path: &Path) -> std::io::Result<()> {
+        let json = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
+        let mut tmp_name = path.as_os_str().to_owned();
+        tmp_name.push(".partial");
+        let tmp = std::path::PathBuf::from(tmp_name);
+        let written = std::fs::write(&tmp, json + "\n").and_then(|()| std::fs::rename(&tmp, path));
+        if written.is_err() {
+            let _ = std::fs::remove_file(&tmp);
+        }
+        written
+    }
+
     /// The summary as a plain-text table in engineering units (µm, MPa, W, mm³/s).
     pub fn table(&self) -> String {
         let mut out = String::new();
