@@ -1,5 +1,6 @@
-//! The fmpy harness (`tests/fmpy`): pytest in the project-local venv, against the freshly
-//! built FMUs and the release `cosim` binary.
+//! The Python test suites, each pytest in the project-local venv against the freshly built
+//! FMUs and the release `cosim` binary: the fmpy harness (`tests/fmpy`) and the sweep
+//! package's tests (`python/tests`).
 
 use crate::fmu::{cargo, target_dir};
 use crate::system::run;
@@ -33,18 +34,8 @@ fn parse_summary(line: &str) -> Option<Counts> {
     any.then_some(summary)
 }
 
-/// Runs the harness; prints `fmpy: N passed, N failed, N skipped` and returns the counts
-/// with the outcome. Fails when pytest fails, including exit code 5 (no tests collected).
-pub fn pytest() -> (Counts, Result) {
-    match run_pytest() {
-        Ok((counts, result)) => (counts, result),
-        Err(message) => (Counts::default(), Err(message)),
-    }
-}
-
-fn run_pytest() -> Result<(Counts, Result)> {
-    let venv = venv()?;
-    // The harness compares with the Rust master's CLI (cheap when already built).
+/// The release `cosim` (cheap when already built).
+pub fn build_cosim() -> Result {
     run(cargo().current_dir(root()).args([
         "build",
         "--release",
@@ -52,10 +43,42 @@ fn run_pytest() -> Result<(Counts, Result)> {
         "lubejoint-cosim",
         "--bin",
         "cosim",
-    ]))?;
+    ]))
+}
+
+/// A Python test suite: its folder and the label of its counts line.
+#[derive(Clone, Copy)]
+pub struct Suite {
+    pub dir: &'static str,
+    pub label: &'static str,
+}
+
+pub const FMPY: Suite = Suite {
+    dir: "tests/fmpy",
+    label: "fmpy",
+};
+
+pub const SWEEP: Suite = Suite {
+    dir: "python/tests",
+    label: "sweep",
+};
+
+/// Runs a suite; prints `<label>: N passed, N failed, N skipped` and returns the counts
+/// with the outcome. Fails when pytest fails, including exit code 5 (no tests collected).
+pub fn pytest(suite: Suite) -> (Counts, Result) {
+    match run_pytest(suite) {
+        Ok((counts, result)) => (counts, result),
+        Err(message) => (Counts::default(), Err(message)),
+    }
+}
+
+fn run_pytest(suite: Suite) -> Result<(Counts, Result)> {
+    let venv = venv()?;
+    // Both suites run the Rust master's CLI.
+    build_cosim()?;
     let mut child = Command::new(venv.join("bin/python"))
         .current_dir(root())
-        .args(["-m", "pytest", "tests/fmpy", "-p", "no:cacheprovider"])
+        .args(["-m", "pytest", suite.dir, "-p", "no:cacheprovider"])
         .env("LUBEJOINT_COSIM", target_dir().join("release/cosim"))
         .env("LUBEJOINT_FMU_DIR", root().join("fmu-build"))
         .env("PYTHONDONTWRITEBYTECODE", "1")
@@ -73,12 +96,13 @@ fn run_pytest() -> Result<(Counts, Result)> {
     }
     let status = child.wait().map_err(|e| format!("pytest: {e}"))?;
     let counts = summary.unwrap_or_default();
-    println!("fmpy: {counts}");
+    let Suite { dir, label } = suite;
+    println!("{label}: {counts}");
     let result = match status.code() {
         Some(0) if counts.passed > 0 => Ok(()),
-        Some(0) => Err("no fmpy harness test passed (all skipped?)".into()),
-        Some(5) => Err("pytest collected no tests in tests/fmpy".into()),
-        _ => Err(format!("the fmpy harness failed ({status})")),
+        Some(0) => Err(format!("no test in {dir} passed (all skipped?)")),
+        Some(5) => Err(format!("pytest collected no tests in {dir}")),
+        _ => Err(format!("the tests in {dir} failed ({status})")),
     };
     Ok((counts, result))
 }

@@ -8,9 +8,14 @@
 //! * `cross-check` `fmu`, then an FMI Cross-Check vendor tree in `fmu-build/cross-check` with
 //!   FMPy's import results, checked by FMPy's `validate_vendor_repo`
 //! * `test`     `fmu`, `validate`, `cross-check`, `cargo test --release` with the FMU tests
-//!   required to run, then the fmpy harness (`tests/fmpy`, pytest in the venv), then
-//!   `memcheck`; prints the counts of each and their total
+//!   required to run, then the fmpy harness (`tests/fmpy`) and the sweep package's tests
+//!   (`python/tests`), each pytest in the venv, then `memcheck`; prints the counts of each and
+//!   their total
 //! * `fmpy`     `fmu`, then the fmpy harness alone
+//! * `sweep`    `fmu`, then `python -m lubejoint_sweep sweep <args>` in the venv: a parameter
+//!   sweep of cases on Dask (python/, the README's sweep section)
+//! * `sweep-bench` `fmu`, then `python -m lubejoint_sweep bench <args>`: the sweep's speed-up
+//!   on 2 workers and its scheduling overhead per case
 //! * `memcheck` a full life cycle of every FMU under valgrind memcheck (no error, no leak)
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
 //! * `bench`    `fmu`, then `cosim bench` (run times through the FMUs and monolithic, side by
@@ -27,6 +32,7 @@ mod harness;
 mod memcheck;
 mod old_root;
 mod ssp;
+mod sweep;
 mod system;
 mod validate;
 mod zig;
@@ -73,16 +79,17 @@ impl std::fmt::Display for Counts {
     }
 }
 
-/// `cargo xtask test`: the Rust tests, then the fmpy harness even when they failed, so one
-/// run reports both, then the memory check.
+/// `cargo xtask test`: the Rust tests, then the Python suites even when they failed, so one
+/// run reports all, then the memory check.
 fn test(extra: &[String]) -> Result {
     let archives = fmu::build_fmus()?;
     validate::validate()?;
     cross_check::cross_check(&archives)?;
     let (rust, rust_result) = fmu::cargo_test(extra);
-    let (fmpy, fmpy_result) = harness::pytest();
-    println!("total: {}", rust + fmpy);
-    rust_result.and(fmpy_result)?;
+    let (fmpy, fmpy_result) = harness::pytest(harness::FMPY);
+    let (sweep, sweep_result) = harness::pytest(harness::SWEEP);
+    println!("total: {}", rust + fmpy + sweep);
+    rust_result.and(fmpy_result).and(sweep_result)?;
     memcheck::memcheck()
 }
 
@@ -94,12 +101,16 @@ fn main() -> ExitCode {
         Some("validate") => validate::validate(),
         Some("cross-check") => fmu::build_fmus().and_then(|a| cross_check::cross_check(&a)),
         Some("test") => test(&args[1..]),
-        Some("fmpy") => fmu::build_fmus().and_then(|_| harness::pytest().1),
+        Some("fmpy") => fmu::build_fmus().and_then(|_| harness::pytest(harness::FMPY).1),
+        Some("sweep") => fmu::build_fmus().and_then(|_| sweep::package("sweep", &args[1..])),
+        Some("sweep-bench") => {
+            fmu::build_fmus().and_then(|_| sweep::package("bench", &args[1..]))
+        }
         Some("memcheck") => memcheck::memcheck(),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         Some("bench") => fmu::build_fmus().and_then(|_| fmu::cosim("bench", &args[1..])),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | cross-check | test [cargo test args] | fmpy | memcheck | reproduce [cosim reproduce args] | bench [cosim bench args]"
+            "usage: cargo xtask fmu | xml | validate | cross-check | test [cargo test args] | fmpy | sweep SWEEP.toml --out DIR [args] | sweep-bench [args] | memcheck | reproduce [cosim reproduce args] | bench [cosim bench args]"
                 .into(),
         ),
     };

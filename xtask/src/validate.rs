@@ -6,13 +6,24 @@ use crate::{root, Result};
 use std::path::PathBuf;
 use std::process::Command;
 
-/// The harness's pinned Python requirements (fmpy, numpy, pytest and theirs).
-fn requirements() -> PathBuf {
-    root().join("tests/fmpy/requirements.txt")
+/// The pinned Python requirements: the harness's (fmpy, numpy, pytest and theirs) and the
+/// sweep package's (dask, pyarrow, matplotlib and theirs), installed together so that pip
+/// checks them against each other.
+fn requirements() -> [PathBuf; 2] {
+    [
+        root().join("tests/fmpy/requirements.txt"),
+        root().join("python/requirements.txt"),
+    ]
 }
 
-/// A copy of the requirements the venv was last installed from: when the file changes, the
-/// venv is brought up to date again.
+/// The sweep package (`python/`), installed editable so that the venv runs the checked-out
+/// code; its pyproject.toml is part of the stamp (entry points, dependencies).
+fn sweep_package() -> PathBuf {
+    root().join("python")
+}
+
+/// A copy of what the venv was last installed from: when one of the files changes, the venv
+/// is brought up to date again.
 const STAMP: &str = "lubejoint-requirements.txt";
 
 /// `python -m pip install`, quietly, to which the caller adds what to install.
@@ -28,14 +39,19 @@ pub fn pip_install(python: &std::path::Path) -> Command {
     command
 }
 
-/// The project-local virtual environment (git-ignored), created on first use, with
-/// `tests/fmpy/requirements.txt` installed.
+/// The project-local virtual environment (git-ignored), created on first use, with both
+/// requirements files and the sweep package installed.
 pub fn venv() -> Result<PathBuf> {
     let venv = root().join(".venv");
     let python = venv.join("bin/python");
-    let requirements_path = requirements();
-    let wanted = std::fs::read(&requirements_path)
-        .map_err(|e| format!("cannot read {}: {e}", requirements_path.display()))?;
+    let requirements = requirements();
+    let pyproject = sweep_package().join("pyproject.toml");
+    let mut wanted = Vec::new();
+    for path in requirements.iter().chain([&pyproject]) {
+        let text =
+            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        wanted.extend(text);
+    }
     let stamp = venv.join(STAMP);
     let python_runs = || {
         Command::new(&python)
@@ -63,11 +79,20 @@ pub fn venv() -> Result<PathBuf> {
         run(Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
     }
     eprintln!(
-        "xtask: installing {} into {}",
-        requirements_path.display(),
+        "xtask: installing {} and {} into {}",
+        requirements[0].display(),
+        requirements[1].display(),
         venv.display()
     );
-    run(pip_install(&python).arg("-r").arg(&requirements_path))?;
+    let mut install = pip_install(&python);
+    for path in &requirements {
+        install.arg("-r").arg(path);
+    }
+    run(&mut install)?;
+    // Its dependencies are pinned above; setuptools (pinned there too) builds it offline.
+    run(pip_install(&python)
+        .args(["--no-deps", "--no-build-isolation", "--editable"])
+        .arg(sweep_package()))?;
     std::fs::write(&stamp, &wanted)
         .map_err(|e| format!("cannot write {}: {e}", stamp.display()))?;
     Ok(venv)
