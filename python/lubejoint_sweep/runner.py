@@ -57,6 +57,9 @@ class CaseResult:
 
 
 _PR_SET_PDEATHSIG = 1
+# Loaded here, not in the child: between fork and exec only async-signal-safe work is safe,
+# and dlopen takes locks another thread of the worker may hold.
+_LIBC = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith("linux") else None
 
 
 def _child_setup() -> None:
@@ -65,9 +68,8 @@ def _child_setup() -> None:
     A worker killed mid-case must not leave its cosim running: the case runs again elsewhere.
     Linux only (prctl); elsewhere the timeout still ends the process group.
     """
-    if sys.platform.startswith("linux"):
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if _LIBC is not None:
+        _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
 
 
 def _kill_group(process: subprocess.Popen) -> None:
