@@ -5,7 +5,8 @@ use crate::fmu::target_dir;
 use crate::harness::build_cosim;
 use crate::system::run;
 use crate::validate::venv;
-use crate::Result;
+use crate::{root, Result};
+use std::path::Path;
 use std::process::Command;
 
 /// `python -m lubejoint_sweep <command> <extra>`, in the caller's directory so that relative
@@ -13,8 +14,33 @@ use std::process::Command;
 pub fn package(command: &str, extra: &[String]) -> Result {
     let venv = venv()?;
     build_cosim()?;
+    let mut args = extra.to_vec();
+    if command == "sweep" {
+        if let Some(out) = default_out(extra) {
+            eprintln!("xtask: no --out given, writing the sweep to {out}");
+            args.extend(["--out".to_string(), out]);
+        }
+    }
     run(Command::new(venv.join("bin/python"))
         .args(["-m", "lubejoint_sweep", command])
-        .args(extra)
+        .args(&args)
         .env("LUBEJOINT_COSIM", target_dir().join("release/cosim")))
+}
+
+/// `results/sweeps/<stem of the sweep file>` (git-ignored) for `cargo xtask sweep SWEEP.toml`
+/// without `--out`, so that the one-line form works; None when `--out` is given or the first
+/// argument is not a sweep file (the package then reports what is missing).
+fn default_out(extra: &[String]) -> Option<String> {
+    if extra.iter().any(|a| a == "--out" || a.starts_with("--out=")) {
+        return None;
+    }
+    let sweep_file = extra.first().filter(|a| !a.starts_with('-'))?;
+    let stem = Path::new(sweep_file).file_stem()?.to_string_lossy().into_owned();
+    Some(
+        root()
+            .join("results/sweeps")
+            .join(stem)
+            .to_string_lossy()
+            .into_owned(),
+    )
 }
