@@ -18,8 +18,8 @@
 //! entry measured against the matrix's norm.
 
 use lubejoint::physics::{
-    BearingGeometry, FilmCoefficients, FilmModel, Finite, FiniteMesh, FiniteOptions,
-    Kinematics, Supply,
+    BearingGeometry, FilmCoefficients, FilmModel, Finite, FiniteMesh, FiniteOptions, Kinematics,
+    Supply,
 };
 use nalgebra::{Matrix2, Vector2};
 use std::f64::consts::FRAC_PI_2;
@@ -112,7 +112,11 @@ fn solve(g: BearingGeometry, o: FiniteOptions, k: &Kinematics) -> (Vector2<f64>,
 /// mesh-converged force (differences on 320, 640 and 1280 θ cells agree within 0.7 % where
 /// the exact slopes differ by up to 21 %). The step, 2e-3 of the distance to the wall, keeps
 /// the truncation error below 1e-4 relative.
-fn reference_by_differences(g: BearingGeometry, o: FiniteOptions, k: &Kinematics) -> (Matrix2<f64>, Matrix2<f64>) {
+fn reference_by_differences(
+    g: BearingGeometry,
+    o: FiniteOptions,
+    k: &Kinematics,
+) -> (Matrix2<f64>, Matrix2<f64>) {
     let mut model = Finite::new(g, o).expect("valid options");
     let wall_m = g.clearance_m * (1.0 - k.eccentricity_m.norm() / g.clearance_m);
     let step_e = 2e-3 * wall_m;
@@ -129,8 +133,14 @@ fn reference_by_differences(g: BearingGeometry, o: FiniteOptions, k: &Kinematics
     for j in 0..2 {
         let de = Vector2::ith(j, step_e);
         let dv = Vector2::ith(j, step_v);
-        stiffness.set_column(j, &(-(force(e + de, v) - force(e - de, v)) / (2.0 * step_e)));
-        damping.set_column(j, &(-(force(e, v + dv) - force(e, v - dv)) / (2.0 * step_v)));
+        stiffness.set_column(
+            j,
+            &(-(force(e + de, v) - force(e - de, v)) / (2.0 * step_e)),
+        );
+        damping.set_column(
+            j,
+            &(-(force(e, v + dv) - force(e, v - dv)) / (2.0 * step_v)),
+        );
     }
     (stiffness, damping)
 }
@@ -237,7 +247,12 @@ fn main() {
         );
         for (ci, case) in cases().iter().enumerate() {
             let (k, c) = per_case[si][ci];
-            println!("    {:11}: K {:.2} %, C {:.2} %", case.name, 100.0 * k, 100.0 * c);
+            println!(
+                "    {:11}: K {:.2} %, C {:.2} %",
+                case.name,
+                100.0 * k,
+                100.0 * c
+            );
         }
     }
 }

@@ -71,8 +71,14 @@ fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
     // came back would pass a last-sample check.
     let difference = errors::orbit_relative_rms(&a.samples, &b.samples, (0.0, TAU))
         .expect("both runs sample the same crank angles");
-    eprintln!("zoh 1 µs vs linearised, L/D 1.0: relative RMS difference in e {:.3} %", 100.0 * difference);
-    assert!(difference < 0.03, "relative RMS difference in e {difference}");
+    eprintln!(
+        "zoh 1 µs vs linearised, L/D 1.0: relative RMS difference in e {:.3} %",
+        100.0 * difference
+    );
+    assert!(
+        difference < 0.03,
+        "relative RMS difference in e {difference}"
+    );
 }
 
 #[test]

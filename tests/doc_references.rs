@@ -20,7 +20,9 @@ impl Theory {
         let mut sections = BTreeSet::new();
         let mut names = BTreeSet::new();
         for line in text.lines() {
-            let Some(heading) = line.strip_prefix("## ").or_else(|| line.strip_prefix("### "))
+            let Some(heading) = line
+                .strip_prefix("## ")
+                .or_else(|| line.strip_prefix("### "))
             else {
                 continue;
             };
@@ -70,9 +72,9 @@ fn section_numbers(text: &str) -> (Vec<String>, &str) {
         }
         numbers.push(number.to_string());
         rest = &rest[end..];
-        let separator = [" and ", ", ", "-", "–", " or "]
-            .iter()
-            .find(|s| rest.starts_with(*s) && rest[s.len()..].starts_with(|c: char| c.is_ascii_digit()));
+        let separator = [" and ", ", ", "-", "–", " or "].iter().find(|s| {
+            rest.starts_with(*s) && rest[s.len()..].starts_with(|c: char| c.is_ascii_digit())
+        });
         match separator {
             Some(s) => rest = &rest[s.len()..],
             None => break,
@@ -100,13 +102,19 @@ fn check_citations(theory: &Theory, label: &str, text: &str, inside_theory: bool
         }
         for number in &numbers {
             if !theory.sections.contains(number) {
-                problems.push(format!("{label}: no section {number} in theory.md: {context:?}"));
+                problems.push(format!(
+                    "{label}: no section {number} in theory.md: {context:?}"
+                ));
             }
         }
         // A name cited after the number: `section 2.4, "The Petroff assumption"`.
         let rest = rest.trim_start_matches([',', ' ', '(']);
         if let Some(quoted) = rest.strip_prefix('"') {
-            let name = quoted.split('"').next().unwrap_or("").trim_end_matches(['.', ',']);
+            let name = quoted
+                .split('"')
+                .next()
+                .unwrap_or("")
+                .trim_end_matches(['.', ',']);
             if !theory.names.contains(&name.to_lowercase()) {
                 problems.push(format!(
                     "{label}: no heading or bold term {name:?} in theory.md: {context:?}"
@@ -154,14 +162,23 @@ fn text_files(dir: &Path, out: &mut Vec<PathBuf>) {
         let path = entry.path();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         if path.is_dir() {
-            if !["target", "fmu-build", ".venv", ".git", "__pycache__", "results"]
-                .contains(&name.as_str())
+            if ![
+                "target",
+                "fmu-build",
+                ".venv",
+                ".git",
+                "__pycache__",
+                "results",
+            ]
+            .contains(&name.as_str())
             {
                 text_files(&path, out);
             }
-        } else if ["rs", "md", "py", "xml", "ssd", "ssv", "toml", "html", "ini", "txt"]
-            .iter()
-            .any(|ext| name.ends_with(&format!(".{ext}")))
+        } else if [
+            "rs", "md", "py", "xml", "ssd", "ssv", "toml", "html", "ini", "txt",
+        ]
+        .iter()
+        .any(|ext| name.ends_with(&format!(".{ext}")))
         {
             out.push(path);
         }
@@ -172,7 +189,11 @@ fn text_files(dir: &Path, out: &mut Vec<PathBuf>) {
 fn every_cited_section_of_theory_md_exists() {
     let theory_text = std::fs::read_to_string(root().join("docs/theory.md")).unwrap();
     let theory = Theory::parse(&theory_text);
-    assert!(theory.sections.contains("2.3"), "the headings parse: {:?}", theory.sections);
+    assert!(
+        theory.sections.contains("2.3"),
+        "the headings parse: {:?}",
+        theory.sections
+    );
     let mut files = Vec::new();
     text_files(&root(), &mut files);
     let mut problems = check_citations(&theory, "docs/theory.md", &theory_text, true);
@@ -204,7 +225,13 @@ fn the_check_finds_what_does_not_exist() {
     assert_eq!(problems("docs/theory.md section 2.4").len(), 1);
     assert_eq!(problems("docs/theory.md sections 1-3").len(), 1);
     assert_eq!(problems("docs/theory.md §5").len(), 1);
-    assert_eq!(problems("docs/theory.md section 2, \"Petroff-type\"").len(), 1);
-    assert_eq!(check_citations(&theory, "x", "as section 3 shows", true).len(), 1);
+    assert_eq!(
+        problems("docs/theory.md section 2, \"Petroff-type\"").len(),
+        1
+    );
+    assert_eq!(
+        check_citations(&theory, "x", "as section 3 shows", true).len(),
+        1
+    );
     assert!(check_citations(&theory, "x", "the paper's Section 3", true).is_empty());
 }

@@ -3,8 +3,8 @@
 //! refilled, and bad input.
 
 use lubejoint::physics::{
-    BearingGeometry, Cavitation, FilmError, FilmModel, FilmOutput, Finite, FiniteMesh,
-    FiniteOptions, Kinematics, Supply,
+    BearingGeometry, Cavitation, FilmModel, FilmOutput, Finite, FiniteMesh, FiniteOptions,
+    Kinematics, Supply,
 };
 use nalgebra::Vector2;
 use std::f64::consts::{PI, TAU};
@@ -112,7 +112,11 @@ fn film_volume_changes_by_the_net_inflow() {
     for supply in [Supply::MaxFilmLine { pressure_pa: 2e5 }, grooves(1e5)] {
         let mut model = Finite::new(g, reynolds_options(48, 12, supply)).unwrap();
         let outputs: Vec<FilmOutput> = (0..=steps)
-            .map(|i| model.evaluate(&orbit(&g, whirl, i as f64 * dt, OMEGA)).unwrap())
+            .map(|i| {
+                model
+                    .evaluate(&orbit(&g, whirl, i as f64 * dt, OMEGA))
+                    .unwrap()
+            })
             .collect();
         let net_inflow: f64 = outputs
             .windows(2)

@@ -545,10 +545,13 @@ fn fixed_mesh_force_turns_with_the_grooves() {
         for i in 1..n {
             let delta = TAU * i as f64 / n as f64;
             let f = evaluate(g, o(delta), &at(&g, 0.6, 0.3 + delta, [0.0, 0.0], 250.0)).force_n;
-            let turned = Matrix2::new(delta.cos(), -delta.sin(), delta.sin(), delta.cos())
-                * reference;
+            let turned =
+                Matrix2::new(delta.cos(), -delta.sin(), delta.sin(), delta.cos()) * reference;
             let error = (f - turned).norm() / reference.norm();
-            assert!(error < 1e-9, "{cavitation:?}, turned by {i} cells: error {error:e}");
+            assert!(
+                error < 1e-9,
+                "{cavitation:?}, turned by {i} cells: error {error:e}"
+            );
         }
     }
 }

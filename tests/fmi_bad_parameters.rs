@@ -267,9 +267,7 @@ fn journal_bearing_refuses_bad_supply_parameters() {
 /// finite model, whose cells carry the film content the short-bearing closed forms have not.
 #[test]
 fn journal_bearing_refuses_bad_mass_conserving_parameters() {
-    let Some([bearing, _]) = raw_fmus() else {
-        return;
-    };
+    let [bearing, _] = raw_fmus();
     for model in 1..=4 {
         let model = ("model", Int(model));
         for value in [-1.0, -1e-300, f64::NAN, f64::INFINITY] {

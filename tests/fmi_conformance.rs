@@ -214,7 +214,8 @@ fn assert_warned_last_accepted(s: &Session) {
 /// k = μ R L³/(2 c²). With e along +X the line of centres is +X, so (F_x, F_y) = (F_r, F_t).
 fn gumbel_force_n(eps: f64, omega_rad_s: f64) -> [f64; 2] {
     // The FMU's default bearing (docs/fmus.md): D = 20 mm, L = 10 mm, c = 20 µm, μ = 0.0117.
-    let (radius_m, length_m, clearance_m, mu_pa_s) = (0.010, 0.010, 20e-6, 0.0117);
+    let (radius_m, length_m, clearance_m, mu_pa_s): (f64, f64, f64, f64) =
+        (0.010, 0.010, 20e-6, 0.0117);
     let k = mu_pa_s * radius_m * length_m.powi(3) / (2.0 * clearance_m * clearance_m);
     let s = 1.0 - eps * eps;
     [
@@ -228,9 +229,7 @@ fn gumbel_force_n(eps: f64, omega_rad_s: f64) -> [f64; 2] {
 /// the status queries and fmi2Terminate answer fmi2OK.
 #[test]
 fn bearing_outputs_after_a_discard_are_those_of_the_last_accepted_point_unread_before() {
-    let Some(s) = Session::new(FMU, 0.0, None) else {
-        return;
-    };
+    let s = Session::new(FMU, 0.0, None);
     s.exit_init();
     let c_m = 20e-6;
     s.set("e_x", 0.5 * c_m);
@@ -261,7 +260,7 @@ fn bearing_outputs_after_a_discard_are_those_of_the_last_accepted_point_unread_b
     assert_eq!(e_x[0], 0.5 * c_m);
 
     // Every output equals that of a second instance evaluated at the accepted point.
-    let reference = Session::new(FMU, 0.0, None).unwrap();
+    let reference = Session::new(FMU, 0.0, None);
     reference.exit_init();
     reference.set("e_x", 0.5 * c_m);
     reference.set("omega", 250.0);

@@ -56,8 +56,8 @@ const OUTPUTS: [&str; 24] = [
 /// A finite bearing on the paper's mesh (fixed in the bearing, a coarse 24 × 8 for speed), fed
 /// at 0.1 MPa on the max-film line so that the film does not starve, with `cavitation` and
 /// `initial_fill`.
-fn bearing(cavitation: i32, initial_fill: f64) -> Option<Session> {
-    let s = Session::new(FMU)?;
+fn bearing(cavitation: i32, initial_fill: f64) -> Session {
+    let s = Session::new(FMU);
     s.initialize(|s| {
         for (name, value) in [
             ("model", 4),
@@ -72,7 +72,7 @@ fn bearing(cavitation: i32, initial_fill: f64) -> Option<Session> {
         s.set_real("supply_pressure", 1e5);
         s.set_real("initial_fill", initial_fill);
     });
-    Some(s)
+    s
 }
 
 /// The journal's kinematics at time t: a whirl of radius 0.5 c at Ω = 125 rad/s (half the
@@ -123,10 +123,8 @@ fn film_volume(s: &Session) -> f64 {
 /// film is the `reynolds` film (Swift–Stieber is JFO's limit where nothing has cavitated yet).
 #[test]
 fn before_the_first_step_the_film_is_the_initial_fill() {
-    let Some(full) = bearing(CAVITATION_MASS_CONSERVING, 1.0) else {
-        return;
-    };
-    let reynolds = bearing(CAVITATION_REYNOLDS, 1.0).unwrap();
+    let full = bearing(CAVITATION_MASS_CONSERVING, 1.0);
+    let reynolds = bearing(CAVITATION_REYNOLDS, 1.0);
     let clearance_volume_m3 = std::f64::consts::PI * D_M * L_M * C_M;
     for s in [&full, &reynolds] {
         set_inputs(s, orbit(0.0));
@@ -146,9 +144,7 @@ fn before_the_first_step_the_film_is_the_initial_fill() {
         );
     }
 
-    let Some(partial) = bearing(CAVITATION_MASS_CONSERVING, 0.6) else {
-        return;
-    };
+    let partial = bearing(CAVITATION_MASS_CONSERVING, 0.6);
     set_inputs(&partial, orbit(0.0));
     let volume = film_volume(&partial);
     assert!(
@@ -164,11 +160,9 @@ fn before_the_first_step_the_film_is_the_initial_fill() {
 /// step has another content.
 #[test]
 fn a_step_advances_the_film_from_the_inputs_set_before_it() {
-    let Some(a) = bearing(CAVITATION_MASS_CONSERVING, 1.0) else {
-        return;
-    };
-    let b = bearing(CAVITATION_MASS_CONSERVING, 1.0).unwrap();
-    let other = bearing(CAVITATION_MASS_CONSERVING, 1.0).unwrap();
+    let a = bearing(CAVITATION_MASS_CONSERVING, 1.0);
+    let b = bearing(CAVITATION_MASS_CONSERVING, 1.0);
+    let other = bearing(CAVITATION_MASS_CONSERVING, 1.0);
     // Journal moving away from the wall: the film has to draw oil, so its content changes.
     let receding = [0.6 * C_M, 0.0, -0.2, 0.0, 250.0];
     let approaching = [0.6 * C_M, 0.0, 0.2, 0.0, 250.0];
@@ -203,9 +197,7 @@ fn a_step_advances_the_film_from_the_inputs_set_before_it() {
 /// in the same instance and in a fresh one.
 #[test]
 fn fmu_states_carry_the_film() {
-    let Some(s) = bearing(CAVITATION_MASS_CONSERVING, 0.9) else {
-        return;
-    };
+    let s = bearing(CAVITATION_MASS_CONSERVING, 0.9);
     march(&s, 0, 20);
     let state = s.get_state();
     let bytes = s.serialize();
@@ -230,7 +222,7 @@ fn fmu_states_carry_the_film() {
     );
     s.free_state(state);
 
-    let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.9).unwrap();
+    let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.9);
     let (status, errors) = fresh.restore(&bytes);
     fresh.ok(status, &format!("deserialize ({errors:?})"));
     assert_eq!(film_volume(&fresh), at_state);
@@ -245,9 +237,7 @@ fn fmu_states_carry_the_film() {
 /// exactly what a new instance reads.
 #[test]
 fn reset_puts_the_film_back_to_the_initial_fill() {
-    let Some(s) = bearing(CAVITATION_MASS_CONSERVING, 0.7) else {
-        return;
-    };
+    let s = bearing(CAVITATION_MASS_CONSERVING, 0.7);
     set_inputs(&s, orbit(0.0));
     let initial = film_volume(&s);
     march(&s, 0, 30);
@@ -269,7 +259,7 @@ fn reset_puts_the_film_back_to_the_initial_fill() {
         s.set_real("initial_fill", 0.7);
     });
     set_inputs(&s, orbit(0.0));
-    let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.7).unwrap();
+    let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.7);
     set_inputs(&fresh, orbit(0.0));
     assert_eq!(film_volume(&s), initial);
     assert_eq!(s.reals(&OUTPUTS), fresh.reals(&OUTPUTS), "bit for bit");
@@ -281,9 +271,7 @@ fn reset_puts_the_film_back_to_the_initial_fill() {
 /// once gives bit for bit. The status queries and fmi2Terminate answer fmi2OK.
 #[test]
 fn a_discard_keeps_the_last_accepted_film() {
-    let Some(s) = bearing(CAVITATION_MASS_CONSERVING, 1.0) else {
-        return;
-    };
+    let s = bearing(CAVITATION_MASS_CONSERVING, 1.0);
     let accepted = [0.5 * C_M, 0.0, 0.0, 0.0, 250.0];
     set_inputs(&s, accepted);
     s.ok(s.step(0.0, STEP_S), "first step");
@@ -304,7 +292,7 @@ fn a_discard_keeps_the_last_accepted_film() {
         warnings.iter().any(|m| m.contains("last accepted point")),
         "{warnings:?}"
     );
-    let reference = bearing(CAVITATION_MASS_CONSERVING, 1.0).unwrap();
+    let reference = bearing(CAVITATION_MASS_CONSERVING, 1.0);
     set_inputs(&reference, accepted);
     reference.ok(reference.step(0.0, STEP_S), "reference step");
     assert_eq!(after, reference.reals(&OUTPUTS), "bit for bit");
@@ -329,9 +317,7 @@ fn a_discard_keeps_the_last_accepted_film() {
 /// with the input named, before the film is touched; a step size <= 0 is an error naming it.
 #[test]
 fn bad_inputs_and_steps_are_refused_by_name() {
-    let Some(s) = bearing(CAVITATION_MASS_CONSERVING, 1.0) else {
-        return;
-    };
+    let s = bearing(CAVITATION_MASS_CONSERVING, 1.0);
     let state = s.get_state();
     for (name, value, expected) in [
         ("v_x", f64::NAN, "v_x"),
@@ -370,16 +356,14 @@ fn bad_inputs_and_steps_are_refused_by_name() {
 /// fmi2Error and a message saying it is damaged, never restored as another film.
 #[test]
 fn a_damaged_serialized_film_is_refused() {
-    let Some(s) = bearing(CAVITATION_MASS_CONSERVING, 0.8) else {
-        return;
-    };
+    let s = bearing(CAVITATION_MASS_CONSERVING, 0.8);
     set_inputs(&s, orbit(0.0));
     let bytes = s.serialize();
     for (what, damaged) in [
         ("cut short", bytes[..bytes.len() - 1].to_vec()),
         ("one byte added", [bytes.clone(), vec![0]].concat()),
     ] {
-        let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.8).unwrap();
+        let fresh = bearing(CAVITATION_MASS_CONSERVING, 0.8);
         let (status, errors) = fresh.restore(&damaged);
         assert_eq!(status_name(status), "fmi2Error", "{what}");
         assert!(

@@ -19,8 +19,9 @@ use std::process::Command;
 /// The Debian bullseye root `cargo xtask test` makes with debootstrap when it can (that needs
 /// root), which then also runs this file's ignored test.
 fn old_root() -> PathBuf {
-    let root = std::env::var_os("LUBEJOINT_OLD_GLIBC_ROOT")
-        .expect("LUBEJOINT_OLD_GLIBC_ROOT names a root with glibc 2.31 (`cargo xtask test` sets it)");
+    let root = std::env::var_os("LUBEJOINT_OLD_GLIBC_ROOT").expect(
+        "LUBEJOINT_OLD_GLIBC_ROOT names a root with glibc 2.31 (`cargo xtask test` sets it)",
+    );
     PathBuf::from(root)
 }
 

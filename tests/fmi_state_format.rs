@@ -84,9 +84,7 @@ fn known_crank(s: &Session) {
 /// Compares the state `make` leaves with the fixture (or writes the fixture), then checks the
 /// fixture restores into a fresh instance with the values `make` set.
 fn check_fixture(identifier: &str, make: fn(&Session), restored: fn(&Session)) {
-    let Some(s) = Session::new(identifier) else {
-        return;
-    };
+    let s = Session::new(identifier);
     make(&s);
     let bytes = s.serialize();
     let path = fixture_path(identifier);
@@ -113,7 +111,7 @@ fn check_fixture(identifier: &str, make: fn(&Session), restored: fn(&Session)) {
     );
 
     // (a) The fixture deserializes in a fresh instance and gives back what was set.
-    let fresh = Session::new(identifier).unwrap();
+    let fresh = Session::new(identifier);
     fresh.initialize(|_| {});
     let (status, errors) = fresh.restore(&fixture);
     fresh.ok(status, &format!("deserialize the fixture ({errors:?})"));
@@ -153,15 +151,13 @@ fn crank_state_matches_the_fixture_of_this_format() {
 
 #[test]
 fn a_state_of_another_format_is_refused_with_a_version_mismatch() {
-    let Some(s) = Session::new(FMU) else {
-        return;
-    };
+    let s = Session::new(FMU);
     known_bearing(&s);
     let mut bytes = s.serialize();
     let current = bytes[FORMAT_BYTE];
     assert!(current > 1 && current < 128, "one-byte varint format");
     bytes[FORMAT_BYTE] = current - 1;
-    let fresh = Session::new(FMU).unwrap();
+    let fresh = Session::new(FMU);
     fresh.initialize(|_| {});
     let (status, errors) = fresh.restore(&bytes);
     assert_eq!(status_name(status), "fmi2Error");

@@ -245,12 +245,24 @@ fn gumbel_keeps_the_fixed_half_under_reversed_rotation() {
             let f_r = -2.0 * k_ns * eps * eps * omega / (s2 * s2);
             let f_t = k_ns * PI * eps * omega / (2.0 * s2.powf(1.5));
             let gumbel = f(&Gumbel::new(g).unwrap().evaluate(&k).unwrap());
-            assert!(along(gumbel, e_r) > 0.0, "eps {eps}: pulled toward the wall");
+            assert!(
+                along(gumbel, e_r) > 0.0,
+                "eps {eps}: pulled toward the wall"
+            );
             let expected = [f_r * e_r[0] + f_t * e_t[0], f_r * e_r[1] + f_t * e_t[1]];
-            assert!(rel_err(gumbel, expected) < 1e-12, "eps {eps}: {gumbel:?} vs {expected:?}");
-            let dynamic = f(&Dynamic::new(g, Quadrature::Exact).unwrap().evaluate(&k).unwrap());
+            assert!(
+                rel_err(gumbel, expected) < 1e-12,
+                "eps {eps}: {gumbel:?} vs {expected:?}"
+            );
+            let dynamic = f(&Dynamic::new(g, Quadrature::Exact)
+                .unwrap()
+                .evaluate(&k)
+                .unwrap());
             let mirror = [-f_r * e_r[0] + f_t * e_t[0], -f_r * e_r[1] + f_t * e_t[1]];
-            assert!(rel_err(dynamic, mirror) < 1e-12, "eps {eps}: {dynamic:?} vs {mirror:?}");
+            assert!(
+                rel_err(dynamic, mirror) < 1e-12,
+                "eps {eps}: {dynamic:?} vs {mirror:?}"
+            );
         }
     }
 }

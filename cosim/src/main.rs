@@ -317,20 +317,48 @@ impl RunArgs {
             ("model", "bearing.model", item(&self.model)),
             ("cavitation", "bearing.cavitation", item(&self.cavitation)),
             ("mesh", "bearing.mesh", item(&self.mesh)),
-            ("accuracy", "bearing.accuracy", format!("{:?}", self.accuracy)),
+            (
+                "accuracy",
+                "bearing.accuracy",
+                format!("{:?}", self.accuracy),
+            ),
             ("cells", "bearing.n_theta", self.cells.0.to_string()),
             ("cells", "bearing.n_z", self.cells.1.to_string()),
             ("quadrature", "bearing.quadrature", item(&self.quadrature)),
-            ("rectangle_points", "bearing.quadrature_points", self.rectangle_points.to_string()),
-            ("revolutions", "run.revolutions", format!("{:?}", self.revolutions)),
+            (
+                "rectangle_points",
+                "bearing.quadrature_points",
+                self.rectangle_points.to_string(),
+            ),
+            (
+                "revolutions",
+                "run.revolutions",
+                format!("{:?}", self.revolutions),
+            ),
             ("coupling", "run.coupling", item(&self.coupling)),
             ("step", "run.step", format!("{:?}", self.step)),
-            ("coupling_rtol", "run.rtol", format!("{:?}", self.coupling_rtol)),
+            (
+                "coupling_rtol",
+                "run.rtol",
+                format!("{:?}", self.coupling_rtol),
+            ),
             ("rtol", "mechanism.tolerance", format!("{:?}", self.rtol)),
             ("drive", "mechanism.drive", item(&self.drive)),
-            ("crank_speed", "mechanism.crank_speed_0", format!("{:?}", self.crank_speed)),
-            ("gravity", "mechanism.gravity_direction", item(&self.gravity)),
-            ("points_per_rev", "run.samples_per_revolution", self.points_per_rev.to_string()),
+            (
+                "crank_speed",
+                "mechanism.crank_speed_0",
+                format!("{:?}", self.crank_speed),
+            ),
+            (
+                "gravity",
+                "mechanism.gravity_direction",
+                item(&self.gravity),
+            ),
+            (
+                "points_per_rev",
+                "run.samples_per_revolution",
+                self.points_per_rev.to_string(),
+            ),
             ("bearing_fmu", "run.bearing_fmu", path(&self.bearing_fmu)),
             ("crank_fmu", "run.crank_fmu", path(&self.crank_fmu)),
         ];
@@ -532,7 +560,9 @@ fn main() -> ExitCode {
     let outcome = match &cli.command {
         Command::Run(args) => run(
             args,
-            matches.subcommand_matches("run").expect("the run subcommand"),
+            matches
+                .subcommand_matches("run")
+                .expect("the run subcommand"),
         ),
         Command::NewCase(args) => new_case(args),
         Command::Reproduce(args) => reproduce(args),

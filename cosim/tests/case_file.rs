@@ -27,7 +27,10 @@ fn error(overrides: &[&str]) -> String {
 
 fn assert_mentions(message: &str, parts: &[&str]) {
     for part in parts {
-        assert!(message.contains(part), "{message:?} does not mention {part:?}");
+        assert!(
+            message.contains(part),
+            "{message:?} does not mention {part:?}"
+        );
     }
 }
 
@@ -103,7 +106,9 @@ fn a_case_file_survives_the_round_trip_through_toml() {
     assert_eq!(case.finite.n_theta, 40);
     assert_eq!(
         case.mechanism.drive,
-        CrankDrive::ConstantSpeed { speed_rad_s: -300.0 }
+        CrankDrive::ConstantSpeed {
+            speed_rad_s: -300.0
+        }
     );
     assert_eq!(case.end_time_s(), 0.05);
     // A clockwise crank ends on time: its end angle is −∞.
@@ -119,7 +124,11 @@ fn a_case_file_survives_the_round_trip_through_toml() {
 fn set_overrides_any_key_and_a_length_replaces_the_other() {
     let case = parse(
         &paper(),
-        &["bearing.c=2e-5", "bearing.model=finite", "run.end_time=0.01"],
+        &[
+            "bearing.c=2e-5",
+            "bearing.model=finite",
+            "run.end_time=0.01",
+        ],
     )
     .unwrap();
     assert_eq!(case.geometry.clearance_m, 2e-5);
@@ -130,22 +139,52 @@ fn set_overrides_any_key_and_a_length_replaces_the_other() {
     assert_eq!(case.end_time_s, None);
     let reversed = parse(&paper(), &["mechanism.crank_speed_0=-250"]).unwrap();
     assert_eq!(reversed.end_crank_angle_rad(), -5.0 * std::f64::consts::TAU);
-    assert_mentions(&error(&["bearing.c"]), &["--set bearing.c", "TABLE.KEY=VALUE"]);
+    assert_mentions(
+        &error(&["bearing.c"]),
+        &["--set bearing.c", "TABLE.KEY=VALUE"],
+    );
     assert_mentions(&error(&["c=1e-5"]), &["--set c=1e-5", "TABLE"]);
 }
 
 #[test]
 fn unknown_keys_are_refused_with_a_suggestion() {
     let cases: [(&[&str], &str, &str); 6] = [
-        (&["bearing.diameter=0.02"], "bearing.diameter", "did you mean bearing.D?"),
-        (&["bearing.mue=0.01"], "bearing.mue", "did you mean bearing.mu?"),
-        (&["bearing.n_theat=30"], "bearing.n_theat", "did you mean bearing.n_theta?"),
-        (&["mechanism.clearance=2e-5"], "mechanism.clearance", "did you mean bearing.c"),
-        (&["run.revolution=2"], "run.revolution", "did you mean run.revolutions?"),
-        (&["bearing.crank_speed_0=100"], "bearing.crank_speed_0", "mechanism.crank_speed_0"),
+        (
+            &["bearing.diameter=0.02"],
+            "bearing.diameter",
+            "did you mean bearing.D?",
+        ),
+        (
+            &["bearing.mue=0.01"],
+            "bearing.mue",
+            "did you mean bearing.mu?",
+        ),
+        (
+            &["bearing.n_theat=30"],
+            "bearing.n_theat",
+            "did you mean bearing.n_theta?",
+        ),
+        (
+            &["mechanism.clearance=2e-5"],
+            "mechanism.clearance",
+            "did you mean bearing.c",
+        ),
+        (
+            &["run.revolution=2"],
+            "run.revolution",
+            "did you mean run.revolutions?",
+        ),
+        (
+            &["bearing.crank_speed_0=100"],
+            "bearing.crank_speed_0",
+            "mechanism.crank_speed_0",
+        ),
     ];
     for (overrides, key, suggestion) in cases {
-        assert_mentions(&error(overrides), &["unknown key", key, suggestion, "accepted"]);
+        assert_mentions(
+            &error(overrides),
+            &["unknown key", key, suggestion, "accepted"],
+        );
     }
     let table = parse(&format!("{}\n[bering]\nD = 0.02\n", paper()), &[])
         .unwrap_err()
@@ -155,8 +194,14 @@ fn unknown_keys_are_refused_with_a_suggestion() {
 
 #[test]
 fn type_and_syntax_errors_name_the_key() {
-    assert_mentions(&error(&["bearing.c=\"small\""]), &["bearing.c", "expected a number"]);
-    assert_mentions(&error(&["bearing.model=\"fluid\""]), &["bearing.model", "fluid", "finite"]);
+    assert_mentions(
+        &error(&["bearing.c=\"small\""]),
+        &["bearing.c", "expected a number"],
+    );
+    assert_mentions(
+        &error(&["bearing.model=\"fluid\""]),
+        &["bearing.model", "fluid", "finite"],
+    );
     assert_mentions(&error(&["bearing.n_theta=3.5"]), &["bearing.n_theta"]);
     let syntax = parse("[bearing\nD = 0.02", &[]).unwrap_err();
     assert!(matches!(syntax, CaseError::Syntax(_)), "{syntax}");
@@ -171,26 +216,71 @@ fn every_range_error_names_the_key_the_value_and_the_accepted_range() {
         (&["bearing.L=-0.01"], &["bearing.L = -0.01", "> 0"]),
         (&["bearing.c=0.02"], &["bearing.c = 0.02", "radius", "0.01"]),
         (&["bearing.mu=nan"], &["bearing.mu = NaN", "finite"]),
-        (&["bearing.n_theta=3"], &["bearing.n_theta = 3", "at least 4"]),
+        (
+            &["bearing.n_theta=3"],
+            &["bearing.n_theta = 3", "at least 4"],
+        ),
         (&["bearing.n_z=-2"], &["bearing.n_z = -2", ">= 4"]),
-        (&["bearing.accuracy=0.5"], &["bearing.accuracy = 0.5", "[1e-4, 0.1]"]),
-        (&["bearing.quadrature_points=0"], &["bearing.quadrature_points = 0", "1..=100000"]),
-        (&["bearing.groove_count=9"], &["bearing.groove_count = 9", "1..=8"]),
-        (&["bearing.groove_width=4"], &["bearing.groove_width = 4", "2π/groove_count"]),
-        (&["bearing.supply_pressure=-1"], &["bearing.supply_pressure = -1", ">= 0"]),
-        (&["bearing.initial_fill=1.5"], &["bearing.initial_fill = 1.5", "[0, 1]"]),
-        (&["bearing.ambient_pressure=-3"], &["bearing.ambient_pressure = -3", ">= 0"]),
-        (&["mechanism.rod_length=0.01"], &["mechanism.rod_length = 0.01"]),
+        (
+            &["bearing.accuracy=0.5"],
+            &["bearing.accuracy = 0.5", "[1e-4, 0.1]"],
+        ),
+        (
+            &["bearing.quadrature_points=0"],
+            &["bearing.quadrature_points = 0", "1..=100000"],
+        ),
+        (
+            &["bearing.groove_count=9"],
+            &["bearing.groove_count = 9", "1..=8"],
+        ),
+        (
+            &["bearing.groove_width=4"],
+            &["bearing.groove_width = 4", "2π/groove_count"],
+        ),
+        (
+            &["bearing.supply_pressure=-1"],
+            &["bearing.supply_pressure = -1", ">= 0"],
+        ),
+        (
+            &["bearing.initial_fill=1.5"],
+            &["bearing.initial_fill = 1.5", "[0, 1]"],
+        ),
+        (
+            &["bearing.ambient_pressure=-3"],
+            &["bearing.ambient_pressure = -3", ">= 0"],
+        ),
+        (
+            &["mechanism.rod_length=0.01"],
+            &["mechanism.rod_length = 0.01"],
+        ),
         (&["mechanism.crank_mass=-1"], &["mechanism.crank_mass = -1"]),
-        (&["mechanism.crank_speed_0=0"], &["mechanism.crank_speed_0 = 0", "nonzero"]),
-        (&["mechanism.tolerance=1"], &["mechanism.tolerance = 1", "(0, 1)"]),
+        (
+            &["mechanism.crank_speed_0=0"],
+            &["mechanism.crank_speed_0 = 0", "nonzero"],
+        ),
+        (
+            &["mechanism.tolerance=1"],
+            &["mechanism.tolerance = 1", "(0, 1)"],
+        ),
         (&["run.revolutions=0"], &["run.revolutions = 0", "> 0"]),
         (&["run.rtol=2"], &["run.rtol = 2", "(0, 1)"]),
         (&["run.atol=-1"], &["run.atol = -1", ">= 0"]),
-        (&["run.min_step=1e-2"], &["run.min_step = 0.01", "run.max_step"]),
-        (&["run.initial_step=1"], &["run.initial_step = 1", "[run.min_step, run.max_step]"]),
-        (&["run.samples_per_revolution=0"], &["run.samples_per_revolution = 0", "1..=100000"]),
-        (&["run.coupling=zoh", "run.step=1e-12"], &["run.step = 0.000000000001", "1e10"]),
+        (
+            &["run.min_step=1e-2"],
+            &["run.min_step = 0.01", "run.max_step"],
+        ),
+        (
+            &["run.initial_step=1"],
+            &["run.initial_step = 1", "[run.min_step, run.max_step]"],
+        ),
+        (
+            &["run.samples_per_revolution=0"],
+            &["run.samples_per_revolution = 0", "1..=100000"],
+        ),
+        (
+            &["run.coupling=zoh", "run.step=1e-12"],
+            &["run.step = 0.000000000001", "1e10"],
+        ),
     ];
     for (overrides, parts) in cases {
         assert_mentions(&error(overrides), parts);
@@ -229,7 +319,10 @@ fn the_example_cases_are_the_templates() {
     // examples/cases/ holds what `cosim new-case` writes for the paper's cases (Table 2).
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/cases");
     let mut seen = 0;
-    for (model, name) in [(FilmModelName::Dynamic, "dynamic"), (FilmModelName::Finite, "finite")] {
+    for (model, name) in [
+        (FilmModelName::Dynamic, "dynamic"),
+        (FilmModelName::Finite, "finite"),
+    ] {
         for ld in lubejoint_cosim::study::paper::LENGTH_TO_DIAMETER {
             let path = dir.join(format!("paper_{name}_ld{ld:.1}.toml"));
             let text = std::fs::read_to_string(&path)

@@ -37,8 +37,17 @@ fn scratch(name: &str) -> PathBuf {
 fn cosim_run(case: &Path, out: &Path, sets: &[&str]) -> Output {
     let [bearing, crank] = fmus().expect("checked by the caller");
     let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
-    command.arg("run").arg("--case").arg(case).arg("--out").arg(out);
-    command.arg("--bearing-fmu").arg(bearing).arg("--crank-fmu").arg(crank);
+    command
+        .arg("run")
+        .arg("--case")
+        .arg(case)
+        .arg("--out")
+        .arg(out);
+    command
+        .arg("--bearing-fmu")
+        .arg(bearing)
+        .arg("--crank-fmu")
+        .arg(crank);
     for set in sets {
         command.arg("--set").arg(set);
     }
@@ -98,8 +107,16 @@ fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
     let dir = scratch("run_case_summary");
     let out = dir.join("run.csv");
     let case = root().join("examples/cases/paper_dynamic_ld0.5.toml");
-    let run = cosim_run(&case, &out, &["run.revolutions=2", "run.outputs=[\"K\", \"C\"]"]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = cosim_run(
+        &case,
+        &out,
+        &["run.revolutions=2", "run.outputs=[\"K\", \"C\"]"],
+    );
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let series = Series::read(&out);
     for (name, unit) in [
         ("time", "s"),
@@ -124,7 +141,10 @@ fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
     // h_min = c (1 − ε) for a rigid aligned journal (the film thickness c (1 + ε cos θ)).
     let c = 20e-6;
     for (h, eps) in series.column("h_min").iter().zip(series.column("eps")) {
-        assert!((h - c * (1.0 - eps)).abs() < 1e-12 * c.max(1.0), "h_min {h} at eps {eps}");
+        assert!(
+            (h - c * (1.0 - eps)).abs() < 1e-12 * c.max(1.0),
+            "h_min {h} at eps {eps}"
+        );
     }
 
     let summary = summary(&out);
@@ -140,7 +160,10 @@ fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
     let supply = series.column("supply_flow");
     let eps = series.column("eps");
     let close = |a: f64, b: f64, what: &str| {
-        assert!((a - b).abs() <= 1e-9 * a.abs().max(b.abs()), "{what}: {a} vs {b}");
+        assert!(
+            (a - b).abs() <= 1e-9 * a.abs().max(b.abs()),
+            "{what}: {a} vs {b}"
+        );
     };
     for (k, revolution) in revolutions.iter().enumerate() {
         let range = 360 * k..=360 * (k + 1);
@@ -192,13 +215,21 @@ fn a_reversed_crank_runs_the_mirror_image_of_the_forward_one() {
     let reversed_out = dir.join("reversed.csv");
     let sets = ["run.revolutions=1", "run.samples_per_revolution=72"];
     let forward = cosim_run(&case, &forward_out, &sets);
-    assert!(forward.status.success(), "{}", String::from_utf8_lossy(&forward.stderr));
+    assert!(
+        forward.status.success(),
+        "{}",
+        String::from_utf8_lossy(&forward.stderr)
+    );
     let reversed = cosim_run(
         &case,
         &reversed_out,
         &[sets[0], sets[1], "mechanism.crank_speed_0=-250"],
     );
-    assert!(reversed.status.success(), "{}", String::from_utf8_lossy(&reversed.stderr));
+    assert!(
+        reversed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&reversed.stderr)
+    );
     let (a, b) = (Series::read(&forward_out), Series::read(&reversed_out));
     assert_eq!(a.rows.len(), 73);
     assert_eq!(b.rows.len(), a.rows.len());
@@ -260,7 +291,9 @@ fn new_case_writes_the_papers_case_and_refuses_to_overwrite() {
     let again = new_case(&[]);
     assert!(!again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
-    assert!(new_case(&["--force", "--model", "finite", "--ld", "0.2"]).status.success());
+    assert!(new_case(&["--force", "--model", "finite", "--ld", "0.2"])
+        .status
+        .success());
     assert_eq!(
         std::fs::read_to_string(&file).unwrap(),
         std::fs::read_to_string(root().join("examples/cases/paper_finite_ld0.2.toml")).unwrap()

@@ -13,14 +13,14 @@ pub struct Session {
 }
 
 impl Session {
-    /// A new instance of `fmu-build/<identifier>.fmu`, or None when it has not been built
-    /// (see [`fmu_path`]).
-    pub fn new(identifier: &str) -> Option<Self> {
-        let fmu = RawFmu::load(&fmu_path(identifier)?).expect("the FMU loads");
+    /// A new instance of `fmu-build/<identifier>.fmu` (see [`fmu_path`]: a missing or stale
+    /// FMU fails the test).
+    pub fn new(identifier: &str) -> Self {
+        let fmu = RawFmu::load(&fmu_path(identifier)).expect("the FMU loads");
         let records = Box::new(Records::default());
         let c = fmu.instantiate(c"session", &records, false);
         assert!(!c.is_null());
-        Some(Self { fmu, c, records })
+        Self { fmu, c, records }
     }
 
     pub fn ok(&self, status: fmi2Status, what: &str) {

@@ -31,11 +31,17 @@ pub fn package(command: &str, extra: &[String]) -> Result {
 /// without `--out`, so that the one-line form works; None when `--out` is given or the first
 /// argument is not a sweep file (the package then reports what is missing).
 fn default_out(extra: &[String]) -> Option<String> {
-    if extra.iter().any(|a| a == "--out" || a.starts_with("--out=")) {
+    if extra
+        .iter()
+        .any(|a| a == "--out" || a.starts_with("--out="))
+    {
         return None;
     }
     let sweep_file = extra.first().filter(|a| !a.starts_with('-'))?;
-    let stem = Path::new(sweep_file).file_stem()?.to_string_lossy().into_owned();
+    let stem = Path::new(sweep_file)
+        .file_stem()?
+        .to_string_lossy()
+        .into_owned();
     Some(
         root()
             .join("results/sweeps")

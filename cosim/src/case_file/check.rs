@@ -75,10 +75,9 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
     let (path, text) = assignment
         .split_once('=')
         .ok_or_else(|| fail("expected TABLE.KEY=VALUE, e.g. bearing.c=10e-6"))?;
-    let (name, key) = path
-        .trim()
-        .split_once('.')
-        .ok_or_else(|| fail("expected TABLE.KEY=VALUE with TABLE one of bearing, mechanism, run"))?;
+    let (name, key) = path.trim().split_once('.').ok_or_else(|| {
+        fail("expected TABLE.KEY=VALUE with TABLE one of bearing, mechanism, run")
+    })?;
     let text = text.trim();
     let value = format!("value = {text}")
         .parse::<toml::Table>()
@@ -104,7 +103,9 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
 /// The closest accepted key to an unknown one, searched in every table.
 fn suggestion(table: &str, key: &str) -> Option<String> {
     if table == "mechanism" && key == "clearance" {
-        return Some("bearing.c (the SliderCrank's clearance is the bearing's c, given once)".into());
+        return Some(
+            "bearing.c (the SliderCrank's clearance is the bearing's c, given once)".into(),
+        );
     }
     // Words people write for the FMU's short names.
     const ALIASES: [(&str, &str, &str); 8] = [

@@ -33,7 +33,11 @@ fn count(key: &str, value: i64, min: i64, max: i64) -> Result<usize, CaseError> 
     } else if max == i64::MAX {
         Err(CaseError::range(key, value, format!("must be >= {min}")))
     } else {
-        Err(CaseError::range(key, value, format!("must be in {min}..={max}")))
+        Err(CaseError::range(
+            key,
+            value,
+            format!("must be in {min}..={max}"),
+        ))
     }
 }
 
@@ -310,7 +314,11 @@ impl RunTable {
                 }
                 let atol_n = self.atol_n.unwrap_or(atol_n);
                 if !(atol_n.is_finite() && atol_n >= 0.0) {
-                    return Err(CaseError::range("run.atol", atol_n, "must be finite and >= 0"));
+                    return Err(CaseError::range(
+                        "run.atol",
+                        atol_n,
+                        "must be finite and >= 0",
+                    ));
                 }
                 let min_step_s =
                     finite_positive("run.min_step", self.min_step_s.unwrap_or(min_step_s))?;

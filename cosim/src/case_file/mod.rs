@@ -29,9 +29,9 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<(CaseFile, Case), CaseE
 
 /// [`load`] on the file's text.
 pub fn parse(text: &str, overrides: &[String]) -> Result<(CaseFile, Case), CaseError> {
-    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        CaseError::Syntax(check::one_line(&e.to_string()))
-    })?;
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| CaseError::Syntax(check::one_line(&e.to_string())))?;
     for assignment in overrides {
         check::apply_override(&mut table, assignment)?;
     }

@@ -271,7 +271,8 @@ impl<'a> Coupler<'a> {
             force_n: film.force,
             eps: film.eps,
             h_min_m: film.h_min,
-            film: self.wiring
+            film: self
+                .wiring
                 .engineering
                 .read(self.bearing, film.stiffness, film.damping)?,
         })

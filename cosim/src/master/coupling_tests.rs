@@ -125,7 +125,10 @@ fn the_bearing_steps_from_the_inputs_at_the_start_of_each_step() {
             point.v_m_s.y,
             point.omega_rad_s,
         ];
-        assert_eq!(held, &expected, "inputs held at the bearing's step from t = {t_s:e} s");
+        assert_eq!(
+            held, &expected,
+            "inputs held at the bearing's step from t = {t_s:e} s"
+        );
     }
 }
 

@@ -99,7 +99,13 @@ impl EngineeringWiring {
         let optional = OPTIONAL.map(|name| bearing.has_real(name));
         let names: Vec<&'static str> = REQUIRED
             .iter()
-            .chain(OPTIONAL.iter().zip(optional).filter(|(_, d)| *d).map(|(n, _)| n))
+            .chain(
+                OPTIONAL
+                    .iter()
+                    .zip(optional)
+                    .filter(|(_, d)| *d)
+                    .map(|(n, _)| n),
+            )
             .copied()
             .collect();
         Ok(Self {

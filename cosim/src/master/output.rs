@@ -54,12 +54,16 @@ fn all_columns(columns: CsvColumns) -> Vec<Column> {
         ("attitude", "deg", |p| Some(attitude_rad(p).to_degrees())),
         ("p_max", "Pa", |p| Some(p.film.p_max_pa)),
         ("p_max_angle", "rad", |p| p.film.p_max_angle_rad),
-        ("friction_torque", "N.m", |p| Some(p.film.friction_torque_n_m)),
+        ("friction_torque", "N.m", |p| {
+            Some(p.film.friction_torque_n_m)
+        }),
         ("power_loss", "W", |p| Some(p.film.power_loss_w)),
         ("side_flow", "m3/s", |p| Some(p.film.side_flow_m3_s)),
         ("supply_flow", "m3/s", |p| Some(p.film.supply_flow_m3_s)),
         ("film_volume", "m3", |p| p.film.film_volume_m3),
-        ("cavitated_area_fraction", "1", |p| p.film.cavitated_area_fraction),
+        ("cavitated_area_fraction", "1", |p| {
+            p.film.cavitated_area_fraction
+        }),
     ];
     if columns.stiffness {
         all.extend::<[Column; 4]>([

@@ -38,8 +38,8 @@ pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult
 
 mod monolithic {
     use super::*;
-    use lubejoint::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
     use crate::master::EngineeringOutputs;
+    use lubejoint::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
     use lubejoint::physics::{Film, FilmModel, Kinematics};
     use nalgebra::Vector2;
 
@@ -91,27 +91,29 @@ mod monolithic {
                     .evaluate_linearized(&kinematics)
                     .map_err(|e| invalid(&e))?;
                 Ok(master::CommunicationPoint {
-                t_s: series.t_s[i],
-                q_rad: series.q_rad[i],
-                q_dot_rad_s: series.q_dot_rad_s[i],
-                e_m: Vector2::new(series.e_x_m[i], series.e_y_m[i]),
-                v_m_s: Vector2::new(series.v_x_m_s[i], series.v_y_m_s[i]),
-                omega_rad_s: series.rod_angle_dot_rad_s[i],
-                force_n: Vector2::new(series.f_x_n[i], series.f_y_n[i]),
-                eps: series.eps[i],
-                h_min_m: series.h_min_m[i],
-                film: EngineeringOutputs {
-                    p_max_pa: output.p_max_pa,
-                    p_max_angle_rad: Some(output.p_max_angle_rad.rem_euclid(std::f64::consts::TAU)),
-                    friction_torque_n_m: output.friction_torque_n_m,
-                    power_loss_w: output.power_loss_w,
-                    side_flow_m3_s: output.side_flow_m3_s,
-                    supply_flow_m3_s: output.supply_flow_m3_s,
-                    film_volume_m3: None,
-                    cavitated_area_fraction: None,
-                    stiffness_n_m: coefficients.stiffness_n_m,
-                    damping_n_s_m: coefficients.damping_n_s_m,
-                },
+                    t_s: series.t_s[i],
+                    q_rad: series.q_rad[i],
+                    q_dot_rad_s: series.q_dot_rad_s[i],
+                    e_m: Vector2::new(series.e_x_m[i], series.e_y_m[i]),
+                    v_m_s: Vector2::new(series.v_x_m_s[i], series.v_y_m_s[i]),
+                    omega_rad_s: series.rod_angle_dot_rad_s[i],
+                    force_n: Vector2::new(series.f_x_n[i], series.f_y_n[i]),
+                    eps: series.eps[i],
+                    h_min_m: series.h_min_m[i],
+                    film: EngineeringOutputs {
+                        p_max_pa: output.p_max_pa,
+                        p_max_angle_rad: Some(
+                            output.p_max_angle_rad.rem_euclid(std::f64::consts::TAU),
+                        ),
+                        friction_torque_n_m: output.friction_torque_n_m,
+                        power_loss_w: output.power_loss_w,
+                        side_flow_m3_s: output.side_flow_m3_s,
+                        supply_flow_m3_s: output.supply_flow_m3_s,
+                        film_volume_m3: None,
+                        cavitated_area_fraction: None,
+                        stiffness_n_m: coefficients.stiffness_n_m,
+                        damping_n_s_m: coefficients.damping_n_s_m,
+                    },
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;

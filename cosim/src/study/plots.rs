@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -26,13 +27,34 @@ pub struct CurveStyle {
 
 /// One style per curve of a figure, in order: colour and dash both differ from curve to curve.
 pub const STYLES: [CurveStyle; 7] = [
-    CurveStyle { color: RGBColor(0, 0, 0), dash: None },
-    CurveStyle { color: RGBColor(230, 159, 0), dash: Some((12, 6)) },
-    CurveStyle { color: RGBColor(86, 180, 233), dash: Some((4, 4)) },
-    CurveStyle { color: RGBColor(0, 158, 115), dash: Some((18, 5)) },
-    CurveStyle { color: RGBColor(0, 114, 178), dash: Some((8, 3)) },
-    CurveStyle { color: RGBColor(213, 94, 0), dash: Some((2, 3)) },
-    CurveStyle { color: RGBColor(204, 121, 167), dash: Some((24, 8)) },
+    CurveStyle {
+        color: RGBColor(0, 0, 0),
+        dash: None,
+    },
+    CurveStyle {
+        color: RGBColor(230, 159, 0),
+        dash: Some((12, 6)),
+    },
+    CurveStyle {
+        color: RGBColor(86, 180, 233),
+        dash: Some((4, 4)),
+    },
+    CurveStyle {
+        color: RGBColor(0, 158, 115),
+        dash: Some((18, 5)),
+    },
+    CurveStyle {
+        color: RGBColor(0, 114, 178),
+        dash: Some((8, 3)),
+    },
+    CurveStyle {
+        color: RGBColor(213, 94, 0),
+        dash: Some((2, 3)),
+    },
+    CurveStyle {
+        color: RGBColor(204, 121, 167),
+        dash: Some((24, 8)),
+    },
 ];
 
 /// The clearance circle and other references: grey, solid, thin.

@@ -60,7 +60,12 @@ fn edges(centres: &[f64], lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// Draws `field` (bearing length `length_m`) to `path` as a PNG.
-pub fn pressure_map(path: &Path, title: &str, field: &PressureField, length_m: f64) -> Result<(), String> {
+pub fn pressure_map(
+    path: &Path,
+    title: &str,
+    field: &PressureField,
+    length_m: f64,
+) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| e.to_string();
     let (n_theta, n_z) = (field.theta_rad.len(), field.z_m.len());
     if n_theta == 0 || n_z == 0 || field.pressure_pa.len() != n_theta * n_z {
@@ -100,7 +105,10 @@ pub fn pressure_map(path: &Path, title: &str, field: &PressureField, length_m: f
             (0..n_z).map(move |j| {
                 let p = field.pressure_pa[i * n_z + j] * 1e-6;
                 Rectangle::new(
-                    [(theta_edges[i], z_edges[j]), (theta_edges[i + 1], z_edges[j + 1])],
+                    [
+                        (theta_edges[i], z_edges[j]),
+                        (theta_edges[i + 1], z_edges[j + 1]),
+                    ],
                     viridis(p / scale).filled(),
                 )
             })
@@ -152,7 +160,10 @@ pub fn run_figures(
         .filter(|p| p.t_s >= last.t_start && p.t_s <= last.t_end)
         .copied()
         .collect();
-    let dir = out.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let stem = out
         .file_stem()
         .map_or("run".into(), |s| s.to_string_lossy().into_owned());
@@ -171,8 +182,14 @@ pub fn run_figures(
     let by = |f: fn(&CommunicationPoint) -> f64| {
         move |a: &&CommunicationPoint, b: &&CommunicationPoint| f(a).total_cmp(&f(b))
     };
-    let peak = window.iter().max_by(by(|p| p.film.p_max_pa)).ok_or("no samples")?;
-    let thinnest = window.iter().min_by(by(|p| p.h_min_m)).ok_or("no samples")?;
+    let peak = window
+        .iter()
+        .max_by(by(|p| p.film.p_max_pa))
+        .ok_or("no samples")?;
+    let thinnest = window
+        .iter()
+        .min_by(by(|p| p.h_min_m))
+        .ok_or("no samples")?;
     for (name, point, what) in [
         ("max_p_max", peak, "largest p_max"),
         ("min_h_min", thinnest, "thinnest film"),

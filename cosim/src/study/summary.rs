@@ -107,7 +107,10 @@ pub fn summarize(samples: &[CommunicationPoint]) -> CycleSummary {
                     .fold(f64::NEG_INFINITY, f64::max),
                 mean_side_flow: time_mean(&window, |p| p.film.side_flow_m3_s),
                 mean_supply_flow: time_mean(&window, |p| p.film.supply_flow_m3_s),
-                max_eps: window.iter().map(|p| p.eps).fold(f64::NEG_INFINITY, f64::max),
+                max_eps: window
+                    .iter()
+                    .map(|p| p.eps)
+                    .fold(f64::NEG_INFINITY, f64::max),
             })
         })
         .collect();

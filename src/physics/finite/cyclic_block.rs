@@ -267,7 +267,9 @@ mod tests {
             system.reset(n, m);
             let mut seed = 12345_u64 + (n * m) as u64;
             let mut rand = || {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((seed >> 11) as f64) / ((1u64 << 53) as f64)
             };
             for k in 0..n {
@@ -305,7 +307,11 @@ mod tests {
             // Residual of the dense matrix.
             for r in 0..size {
                 let ax: f64 = (0..size).map(|c| dense[r * size + c] * x[c]).sum();
-                assert!((ax - b[r]).abs() < 1e-12, "n {n} m {m} row {r}: {ax} vs {}", b[r]);
+                assert!(
+                    (ax - b[r]).abs() < 1e-12,
+                    "n {n} m {m} row {r}: {ax} vs {}",
+                    b[r]
+                );
             }
         }
     }

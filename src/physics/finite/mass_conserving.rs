@@ -98,7 +98,9 @@ impl Finite {
     /// every other cavitation option). Cell order k·m + j: k the θ cell spanning
     /// [2πk/n, 2π(k + 1)/n] from +X, j the folded axial row (0 at an end, m = ⌈n_z/2⌉).
     pub fn film_fractions(&self) -> Option<&[f64]> {
-        self.content.as_ref().map(|content| content.fraction.as_slice())
+        self.content
+            .as_ref()
+            .map(|content| content.fraction.as_slice())
     }
 
     /// The bookkeeping of the last successful `advance` (None before the first, after a
@@ -226,9 +228,9 @@ impl Finite {
             }
         };
         mc.cavitated.clear();
-        mc.cavitated.extend((0..cells).map(|cl| {
-            !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0
-        }));
+        mc.cavitated.extend(
+            (0..cells).map(|cl| !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0),
+        );
         mc.unknown.resize(cells, 0.0);
         let max_solves = cells + 10;
         for solve in 1..=max_solves {
@@ -360,9 +362,8 @@ impl Finite {
                     let w = axial.weight[j];
                     if prescribed {
                         // The supply keeps a prescribed cell full as its h changes.
-                        fed += w
-                            * storage
-                            * (mc.h_after[k] - before.fraction[here] * mc.h_before[k]);
+                        fed +=
+                            w * storage * (mc.h_after[k] - before.fraction[here] * mc.h_before[k]);
                         continue;
                     }
                     side += coef.d[k] * axial.row_sum[j] * (pressure_of(here) - ambient);
