@@ -147,14 +147,17 @@ pub(super) fn impose(
     }
     let touch = TOUCH * TAU / n as f64;
     for (k, flag) in layout.prescribed.iter_mut().enumerate() {
-        let psi = mesh.centre[k];
+        // The centres of a mesh fixed in the bearing run over any 2π window; the copies of
+        // the arcs cover [−2π, 4π), so measure from [0, 2π).
+        let psi = mesh.centre[k].rem_euclid(TAU);
         *flag = arcs
             .copies()
             .any(|(a, b)| a - touch <= psi && psi <= b + touch);
     }
     for k in 0..n {
         let next = (k + 1) % n;
-        let (lo, hi) = (mesh.centre[k], mesh.centre[k] + mesh.gap(k));
+        let lo = mesh.centre[k].rem_euclid(TAU);
+        let hi = lo + mesh.gap(k);
         let (mut first, mut last) = (f64::INFINITY, f64::NEG_INFINITY);
         for (a, b) in arcs.copies() {
             if b >= lo - touch && a <= hi + touch {
