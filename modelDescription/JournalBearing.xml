@@ -159,7 +159,7 @@
       <Real unit="rad" min="2.2250738585072014e-308" start="0.3490658503988659"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="ambient_pressure" valueReference="18" description="Finite model: gauge pressure at both ends of the bearing, &gt;= 0 (about 1e5 for ends open to the atmosphere; ignored by the short-bearing models)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ambient_pressure" valueReference="18" description="Finite model with cavitation = mass_conserving: gauge pressure at both ends of the bearing, &gt;= 0 (about 1e5 for ends open to the atmosphere), where oil enters as the film draws it; it sets the film content and the flows exactly, while the force, K and C are those of the current cavity with the ends at 0 (an error of order ambient_pressure / p_max); must be 0 with every other option, which hold the ends at the cavitation pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->

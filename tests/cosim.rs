@@ -55,28 +55,28 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
 }
 
 #[test]
-fn zero_order_hold_with_a_small_step_follows_the_linearized_run() {
+fn zero_order_hold_at_its_default_step_follows_the_monolithic_run() {
     require_fmus();
-    // Over one revolution at L/D = 1.0 (thick film, mild damping) a 1 µs held-force step is
-    // stable; it must agree with the linearised coupling to a few percent.
+    // Over one revolution at L/D = 1.0 the held force at the default 0.1 µs step follows the
+    // monolithic ODE (the same film model integrated inside one ODE, no FMI) to about 0.002 %
+    // RMS in e. A 1 µs step looks harmless at the end of the revolution but is 11 % off in the
+    // middle of it, near the minimum film: hence the whole orbit, not the last sample.
     let mut zoh = Case::paper(ModelChoice::Dynamic, 1.0);
     zoh.revolutions = 1.0;
-    zoh.coupling = CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: 1e-6 });
-    let mut linearized = zoh.clone();
-    linearized.coupling = CaseCoupling::Fmi(Coupling::linearized_default());
-    let (a, b) = (run(&zoh), run(&linearized));
+    zoh.coupling = CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s: 1e-7 });
+    let mut monolithic = zoh.clone();
+    monolithic.coupling = CaseCoupling::Monolithic;
+    let (a, b) = (run(&zoh), run(&monolithic));
     let last = |r: &CaseResult| *r.samples.last().unwrap();
     assert!((last(&a).q_rad - TAU).abs() < 1e-9 && (last(&b).q_rad - TAU).abs() < 1e-9);
-    // The whole orbit, not one sample: a held force that went unstable mid-revolution and
-    // came back would pass a last-sample check.
     let difference = errors::orbit_relative_rms(&a.samples, &b.samples, (0.0, TAU))
         .expect("both runs sample the same crank angles");
     eprintln!(
-        "zoh 1 µs vs linearised, L/D 1.0: relative RMS difference in e {:.3} %",
+        "zoh 0.1 µs vs monolithic, L/D 1.0: relative RMS difference in e {:.4} %",
         100.0 * difference
     );
     assert!(
-        difference < 0.03,
+        difference < 2e-4,
         "relative RMS difference in e {difference}"
     );
 }

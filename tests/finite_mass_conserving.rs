@@ -88,6 +88,12 @@ fn film_volume_changes_by_the_net_inflow() {
                 model.advance(&k, dt).unwrap();
                 let step = model.last_film_step().unwrap();
                 net_inflow += (step.supply_flow_m3_s - step.side_flow_m3_s) * dt;
+                // The outputs after a step report that step's flows, whatever e is asked.
+                let next = model.evaluate(&orbit(&g, whirl, (i + 1) as f64 * dt, OMEGA)).unwrap();
+                assert_eq!(
+                    (next.side_flow_m3_s, next.supply_flow_m3_s),
+                    (step.side_flow_m3_s, step.supply_flow_m3_s)
+                );
                 iterations = iterations.max(step.iterations);
                 let fractions = model.film_fractions().unwrap();
                 min_fill = fractions.iter().copied().fold(min_fill, f64::min);

@@ -2,10 +2,9 @@
 of the FMU that its steps carry.
 
 * On a prescribed whirling and squeezing orbit, the change of film_volume over the run equals
-  the oil that came in and went out, sum of h (supply_flow - side_flow), to the accuracy of
-  the implicit step (its flows are those at the end of each step, which the outputs read at
-  the next communication point approximate to O(h) per unit time). The same balance for
-  `reynolds`, which keeps no cavity content, is reported, not asserted.
+  the oil that came in and went out, sum of h (supply_flow - side_flow), to round-off: after a
+  step the flow outputs are that step's own (end-of-step) rates, whatever inputs are set next.
+  The same balance for `reynolds`, which keeps no cavity content, is reported, not asserted.
 * fmpy's getFMUstate/setFMUstate and serializeFMUstate/deSerializeFMUstate restore the film:
   the same steps from a restored state give the same outputs, bit for bit.
 * The shipped mass-conserving SSP (fmu-build/SliderCrankBearingMassConserving.ssp) binds a
@@ -90,10 +89,9 @@ def test_film_volume_balances_the_flows_over_the_steps(bearing, harness_report):
     assert throughput > 1e-3 * math.pi * D * L * C
     assert np.max(rows[:, 5]) > 0.0, "the film cavitated somewhere on the orbit"
     assert np.all(np.isfinite(rows))
-    # The implicit step conserves exactly with its own end-of-step flows; the flows read at
-    # the next point use v(t + h) instead of v(t): an O(h) relative difference per unit time,
-    # about 1e-3 here. 1 % of the oil moved bounds it with margin.
-    assert error <= 1e-2 * throughput
+    # Every cell's balance is exact in the discrete scheme (a finite-volume step), so the only
+    # error is round-off over 1000 steps.
+    assert error <= 1e-9 * throughput
 
     reynolds = stateful_bearing(bearing, "balance-reynolds", cavitation="reynolds")
     change, net_inflow, throughput, _ = balance(reynolds, steps)

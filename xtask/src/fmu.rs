@@ -263,7 +263,7 @@ pub fn cargo_test(extra: &[String]) -> (Counts, Result) {
     let mut command = cargo();
     command
         .current_dir(root())
-        .args(["test", "--workspace", "--release"])
+        .args(["test", "--workspace", "--release", "--no-fail-fast"])
         .args(extra)
         .stdout(Stdio::piped());
     if let Some(old_root) = crate::old_root::old_glibc_root() {

@@ -16,6 +16,11 @@ pub(super) struct FilmContent {
     pub fraction: Vec<f64>,
     /// The journal eccentricity the content's h is taken at [m].
     pub eccentricity_m: [f64; 2],
+    /// [side, supply] flows of the step that produced this content [m³/s] (None for the
+    /// initial fill). They are what the outputs report: the implicit step's own end-of-step
+    /// rates, so that Σ h (supply − side) over the steps is the change of the oil volume to
+    /// round-off, which flows recomputed from a later pressure field would only approximate.
+    pub step_flows_m3_s: Option<[f64; 2]>,
 }
 
 fn damaged(reason: String) -> FilmError {
@@ -44,6 +49,11 @@ impl FilmContent {
             return Err(damaged(format!(
                 "film fraction {value} at cell {c} is not in [0, 1]"
             )));
+        }
+        if let Some(flows) = self.step_flows_m3_s {
+            if !flows.iter().all(|q| q.is_finite()) {
+                return Err(damaged(format!("step flows {flows:?} m³/s are not finite")));
+            }
         }
         let [ex, ey] = self.eccentricity_m;
         let eps = ex.hypot(ey) / clearance_m;

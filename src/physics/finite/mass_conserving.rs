@@ -91,6 +91,7 @@ impl Finite {
         self.content.clone().unwrap_or_else(|| FilmContent {
             fraction: vec![self.options.initial_fill; self.inner.pressure.len()],
             eccentricity_m: [e.x, e.y],
+            step_flows_m3_s: None,
         })
     }
 
@@ -164,6 +165,7 @@ impl Finite {
         let after = FilmContent {
             fraction: fractions,
             eccentricity_m: [after_e.x, after_e.y],
+            step_flows_m3_s: Some(flows),
         };
         let volume_after = self.content_volume(&after);
         self.content = Some(after);

@@ -304,6 +304,10 @@ impl Finite {
         output.side_flow_m3_s = flows.side_m3_s;
         output.supply_flow_m3_s = flows.supply_m3_s;
         if let Some(content) = &content {
+            if let Some([side, supply]) = content.step_flows_m3_s {
+                output.side_flow_m3_s = side;
+                output.supply_flow_m3_s = supply;
+            }
             // The oil the content holds, at its own eccentricity.
             output.film_volume_m3 = self.content_volume(content);
             let cavitated: f64 = (0..self.inner.theta.n)
