@@ -7,6 +7,7 @@ mod common;
 use std::f64::consts::TAU;
 
 use lubejoint_cosim::master::{Coupling, MasterError};
+use lubejoint::physics::Cavitation;
 use lubejoint_cosim::study::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 
 /// Fails the test unless fmu-build/ holds both FMUs built from the current source (the cases
@@ -31,7 +32,7 @@ fn orbit_difference(a: &CaseResult, b: &CaseResult) -> f64 {
 #[test]
 fn linearized_cosimulation_matches_the_monolithic_run() {
     require_fmus();
-    // Issue 4's fidelity requirement: within 0.5 % relative RMS in e over the 5th revolution.
+    // Within 0.05 % relative RMS in e over the 5th revolution (measured: see the printout).
     for model in [ModelChoice::Dynamic, ModelChoice::Finite] {
         for ld in [0.2, 0.5] {
             let cosim = run(&Case::paper(model, ld));
@@ -46,11 +47,36 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
                 cosim.steps
             );
             assert!(
-                difference < 5e-3,
+                difference < 5e-4,
                 "{} at L/D = {ld}: {difference}",
                 model.name()
             );
         }
+    }
+}
+
+/// A stateful bearing: the mass-conserving film through the FMU, whose film content the
+/// master advances step by step (inputs at the start of each step, a rejected trial restored
+/// with fmi2SetFMUstate), against the monolithic ODE, which advances the same film over each
+/// accepted integrator step. Within 0.05 % RMS in e over all 5 revolutions, start-up included.
+#[test]
+fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_run() {
+    require_fmus();
+    for ld in [0.2, 1.0] {
+        let case = Case::fed_pin(Cavitation::MassConserving, ld);
+        let cosim = run(&case);
+        let mut reference = case.clone();
+        reference.coupling = CaseCoupling::Monolithic;
+        let monolithic = run(&reference);
+        let difference = errors::orbit_relative_rms(&cosim.samples, &monolithic.samples, (0.0, 5.0 * TAU))
+            .expect("both runs sample the same crank angles");
+        eprintln!(
+            "mass_conserving L/D = {ld}: relative RMS difference in e over 5 revolutions \
+             {:.4} %, {} communication steps",
+            100.0 * difference,
+            cosim.steps
+        );
+        assert!(difference < 5e-4, "L/D = {ld}: {difference}");
     }
 }
 

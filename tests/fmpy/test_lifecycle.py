@@ -241,12 +241,14 @@ def test_step_before_initialization_is_an_error(crank, capture):
 
 def test_film_collapse_discards_the_step(bearing, capture):
     """eps >= 1: fmi2DoStep returns fmi2Discard with a logged message; the step is not done
-    (fmi2LastSuccessfulTime stays), another step is refused, an earlier FMU state recovers."""
+    (fmi2LastSuccessfulTime stays), another step is refused, the outputs read are those of the
+    last accepted point (with a warning), an earlier FMU state recovers."""
     slave = bearing.instance("collapse", capture)
     slave.initialize()
     c = float(bearing.variables["c"].start)
     slave.set(e_x=0.5 * c, e_y=0.0, v_x=1e-3, omega=100.0)
     slave.fmu.doStep(0.0, STEP)
+    accepted_force = slave.get("F_x")
     state = slave.fmu.getFMUstate()
     slave.set(e_x=0.6 * c, e_y=0.8 * c * 1.01)  # eps = 1.00651
     with pytest.raises(FMICallException) as error:
@@ -262,12 +264,11 @@ def test_film_collapse_discards_the_step(bearing, capture):
         slave.fmu.doStep(STEP, STEP)
     assert error.value.status == ERROR
     assert capture.find(ERROR, "not allowed in state StepFailed")
-    # ... and so is reading the force there.
+    # ... but the outputs can still be read: those of the last accepted point, with a warning
+    # saying so (fmpy logs a warning rather than raising).
     capture.clear()
-    with pytest.raises(FMICallException) as error:
-        slave.get("F_x")
-    assert error.value.status == ERROR
-    assert capture.find(ERROR, "film collapse")
+    assert slave.get("F_x") == accepted_force
+    assert capture.find(WARNING, "last accepted point")
     # Restoring the state before the collapse continues the simulation.
     slave.fmu.setFMUstate(state)
     slave.fmu.doStep(STEP, STEP)

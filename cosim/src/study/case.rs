@@ -36,6 +36,16 @@ impl ModelChoice {
     }
 }
 
+/// The feed of the study's mass-conserving runs: two axial grooves 20° wide across the
+/// slider axis (θ = ±90° from +X, away from the load line, along which the gas and inertia
+/// loads act), at 0.1 MPa gauge.
+pub const PIN_FEED: Supply = Supply::AxialGrooves {
+    pressure_pa: 1e5,
+    count: 2,
+    angle_rad: std::f64::consts::FRAC_PI_2,
+    width_rad: 20.0 * std::f64::consts::PI / 180.0,
+};
+
 /// How the two models are coupled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CaseCoupling {
@@ -95,6 +105,17 @@ impl Case {
             bearing_fmu: PathBuf::from("fmu-build/JournalBearing.fmu"),
             crank_fmu: PathBuf::from("fmu-build/SliderCrank.fmu"),
         }
+    }
+
+    /// The paper's case with the Finite model fed as the study assumes for a mass-conserving
+    /// film (see [`PIN_FEED`]), with `cavitation`: the paper's pin has no supply, and without
+    /// one a mass-conserving film starves (the oil leaving through the ends never comes back),
+    /// so the Reynolds film it is compared with gets the same feed.
+    pub fn fed_pin(cavitation: Cavitation, length_to_diameter: f64) -> Self {
+        let mut case = Self::paper(ModelChoice::Finite, length_to_diameter);
+        case.finite.supply = PIN_FEED;
+        case.finite.cavitation = cavitation;
+        case
     }
 
     /// The film model this case names.
@@ -168,6 +189,10 @@ impl Case {
             item("mesh", mesh),
             real("accuracy", self.finite.accuracy),
         ];
+        if self.finite.cavitation == Cavitation::MassConserving {
+            bearing.push(real("ambient_pressure", self.finite.ambient_pressure_pa));
+            bearing.push(real("initial_fill", self.finite.initial_fill));
+        }
         // The oil supply, so that a co-simulated case sees the film a monolithic one does.
         match self.finite.supply {
             Supply::None => bearing.push(item("supply", "none")),

@@ -12,7 +12,7 @@ pub mod summary;
 
 pub use reproduce::{reproduce, StudyOptions};
 
-pub use case::{Case, CaseCoupling, CaseResult, ModelChoice};
+pub use case::{Case, CaseCoupling, CaseResult, ModelChoice, PIN_FEED};
 
 use std::time::Instant;
 
