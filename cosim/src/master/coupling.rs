@@ -158,7 +158,9 @@ pub struct CouplingStats {
 
 /// How a trial step of the linearised coupling ended.
 enum Trial {
-    Completed(CrankOutputs, BearingOutputs),
+    /// The step's end: kinematics, the bearing's outputs, and with a film state the force at
+    /// the start's film content.
+    Completed(CrankOutputs, BearingOutputs, Option<Vector2<f64>>),
     /// The mechanism discarded the step or moved the journal past the clearance.
     Collapsed,
     /// The bearing could not give its outputs at the step's end.
@@ -178,6 +180,8 @@ pub(super) struct Coupler<'a> {
     /// outputs at its end fail.
     #[cfg(test)]
     fault: Option<Box<dyn FnMut(f64, f64) -> bool>>,
+    /// The bearing carries a film state (see `trial`).
+    film_state: bool,
     /// For the tests: the inputs last handed to the bearing, and (t, inputs held) at each of
     /// its fmi2DoStep calls in the linearised coupling.
     #[cfg(test)]
@@ -203,6 +207,7 @@ impl<'a> Coupler<'a> {
             wiring,
             clearance_m: clearance_m[0],
             last_force_increment: Vector2::zeros(),
+            film_state: false,
             stats: CouplingStats {
                 smallest_step_s: f64::INFINITY,
                 ..Default::default()
@@ -214,6 +219,11 @@ impl<'a> Coupler<'a> {
             #[cfg(test)]
             bearing_steps: Vec::new(),
         })
+    }
+
+    /// Tells the coupler that the bearing's outputs depend on a film state its steps advance.
+    pub fn set_film_state(&mut self, film_state: bool) {
+        self.film_state = film_state;
     }
 
     fn crank_outputs(&mut self) -> Result<CrankOutputs, MasterError> {
@@ -252,6 +262,31 @@ impl<'a> Coupler<'a> {
             eps: y[10],
             h_min: y[11],
         })
+    }
+
+    /// Hands the kinematics to the bearing.
+    fn hand_inputs(&mut self, kin: &CrankOutputs) -> Result<(), MasterError> {
+        let inputs = [kin.e.x, kin.e.y, kin.v.x, kin.v.y, kin.omega];
+        #[cfg(test)]
+        {
+            self.bearing_inputs = inputs;
+        }
+        self.bearing.set_reals(&self.wiring.bearing_in, &inputs)
+    }
+
+    /// Hands the kinematics to the bearing and reads its force only.
+    fn bearing_force_at(&mut self, kin: &CrankOutputs) -> Result<Vector2<f64>, MasterError> {
+        self.hand_inputs(kin)?;
+        let mut f = [0.0; 2];
+        self.bearing.get_reals(&self.wiring.bearing_force, &mut f)?;
+        self.stats.force_evaluations += 1;
+        if f.iter().any(|v| !v.is_finite()) {
+            return Err(MasterError::Protocol(format!(
+                "{} returned a non-finite force {f:?}",
+                self.bearing.path().display()
+            )));
+        }
+        Ok(Vector2::new(f[0], f[1]))
     }
 
     /// The point to record; the bearing holds the inputs `kin`.
@@ -373,8 +408,8 @@ impl<'a> Coupler<'a> {
             if let (Some(refs), Some(d)) = (&omega_refs, d_force_d_omega) {
                 self.crank.set_reals(refs, &[d.x, d.y, kin.omega])?;
             }
-            let (next_kin, next_film) = match self.trial(t, h)? {
-                Trial::Completed(next_kin, next_film) => (next_kin, next_film),
+            let (next_kin, next_film, fixed_content_force) = match self.trial(&kin, t, h)? {
+                Trial::Completed(next_kin, next_film, fixed) => (next_kin, next_film, fixed),
                 Trial::Collapsed => {
                     h = self.retry_smaller(&kin, t, h, min_step_s, None)?;
                     continue;
@@ -394,7 +429,12 @@ impl<'a> Coupler<'a> {
                 - film.damping * (next_kin.v - kin.v)
                 + d_force_d_omega.unwrap_or_default() * (next_kin.omega - kin.omega);
             let scale = atol_n + rtol * next_film.force.norm().max(film.force.norm());
-            let error = (next_film.force - predicted).norm() / scale;
+            // With a film state the step is controlled on what the linearisation predicts, the
+            // force at the start's film content: the content's own change over the step comes
+            // in cell by cell (a cell that fills or ruptures is a jump no step makes small),
+            // and is taken after the step as the monolithic reference takes it after each of
+            // its integrator steps.
+            let error = (fixed_content_force.unwrap_or(next_film.force) - predicted).norm() / scale;
             // The prediction error of a linearisation is second order in the step.
             let factor = (0.9 / error.max(1e-12).sqrt()).clamp(0.2, 2.0);
             if error > 1.0 {
@@ -447,10 +487,28 @@ impl<'a> Coupler<'a> {
     /// advances that state over [t, t + h] from the inputs at t, so handing it the end's inputs
     /// first would advance it from the wrong point. For an algebraic bearing the order makes no
     /// difference. A rejected trial restores both FMUs (`reject`).
-    fn trial(&mut self, t_s: f64, h_s: f64) -> Result<Trial, MasterError> {
+    fn trial(&mut self, start: &CrankOutputs, t_s: f64, h_s: f64) -> Result<Trial, MasterError> {
         if self.crank.do_step(t_s, h_s)? == StepOutcome::Discarded {
             return Ok(Trial::Collapsed);
         }
+        // With a film state: the force at the step's end with the film content still that of
+        // its start (the FMU's outputs follow the inputs set, at its current content), then
+        // the start's inputs back for the step.
+        let fixed_content_force = if self.film_state {
+            let end = self.crank_outputs()?;
+            if end.e.norm() >= self.clearance_m {
+                self.stats.collapsed_trials += 1;
+                return Ok(Trial::Collapsed);
+            }
+            let force = match self.bearing_force_at(&end) {
+                Ok(force) => force,
+                Err(failure) => return Ok(Trial::Failed(failure)),
+            };
+            self.hand_inputs(start)?;
+            Some(force)
+        } else {
+            None
+        };
         #[cfg(test)]
         self.bearing_steps.push((t_s, self.bearing_inputs));
         if self.bearing.do_step(t_s, h_s)? == StepOutcome::Discarded {
@@ -470,7 +528,7 @@ impl<'a> Coupler<'a> {
         let next_kin_for_bearing = next_kin;
         // Whatever the bearing answers here concerns a trial that can be undone.
         Ok(match self.bearing_outputs(&next_kin_for_bearing) {
-            Ok(next_film) => Trial::Completed(next_kin, next_film),
+            Ok(next_film) => Trial::Completed(next_kin, next_film, fixed_content_force),
             Err(failure) => Trial::Failed(failure),
         })
     }

@@ -108,6 +108,17 @@ pub struct CoSimulationSetup {
     pub points_per_revolution: usize,
 }
 
+impl CoSimulationSetup {
+    /// Whether the bearing was set up with a film of its own state (cavitation =
+    /// mass_conserving): the master knows it from the parameters it set, and then controls
+    /// its step on the force at fixed film content (see `coupling::Coupler::trial`).
+    pub fn bearing_has_film_state(&self) -> bool {
+        self.bearing_parameters.iter().any(|(name, value)| {
+            name == "cavitation" && *value == Parameter::Enumeration("mass_conserving".into())
+        })
+    }
+}
+
 /// Result of a coupled run: samples at uniform crank angle plus statistics.
 #[derive(Debug, Clone)]
 pub struct CoSimulationResult {
@@ -169,6 +180,7 @@ pub fn run(
     };
     let stats = {
         let mut coupler = coupling::Coupler::new(&mut bearing, &mut crank, &setup.coupling)?;
+        coupler.set_film_state(setup.bearing_has_film_state());
         match setup.coupling {
             Coupling::ZeroOrderHold { step_s } => {
                 check_step("step", step_s)?;

@@ -8,9 +8,11 @@ use std::path::{Path, PathBuf};
 
 use super::errors::{Basis, Reading};
 use super::fidelity::{self, FidelityRow};
-use super::{errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
+use super::{
+    errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice, PIN_FEED,
+};
 use crate::master::{CommunicationPoint, Coupling, MasterError};
-use lubejoint::physics::{BearingGeometry, FiniteMesh, FiniteOptions};
+use lubejoint::physics::{BearingGeometry, Cavitation, FiniteMesh, FiniteOptions};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -40,22 +42,41 @@ fn zoh_step_budget(model: ModelChoice) -> usize {
     }
 }
 
-/// The two Finite solutions the other models are compared with.
+/// The Finite solutions the other models are compared with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Reference {
     /// The paper's own reference: 30 × 30 uniform cells fixed in the bearing frame.
     PaperMesh,
     /// The mesh-converged solution: the adaptive mesh at accuracy 1e-3.
     Converged,
+    /// The Reynolds film fed as the mass-conserving one is ([`PIN_FEED`]), on its mesh.
+    FedReynolds,
+    /// The mass-conserving (JFO) film, fed ([`PIN_FEED`]).
+    MassConserving,
 }
 
+/// Cells of the fed films, fixed in the bearing (the mass-conserving film's content lives on
+/// them): 4° in θ, whose discretisation error is about 0.5 % in F by the fixed mesh's
+/// measured error 40 / n_θ².
+const FED_CELLS: (usize, usize) = (90, 20);
+
 impl Reference {
+    /// The references of the paper's tables (and of Table 8's short-bearing equation).
     const ALL: [Reference; 2] = [Reference::PaperMesh, Reference::Converged];
+    /// Every Finite run of the study at each L/D.
+    const RUNS: [Reference; 4] = [
+        Reference::PaperMesh,
+        Reference::Converged,
+        Reference::FedReynolds,
+        Reference::MassConserving,
+    ];
 
     fn name(self) -> &'static str {
         match self {
             Reference::PaperMesh => "paper_mesh",
             Reference::Converged => "converged",
+            Reference::FedReynolds => "fed_reynolds",
+            Reference::MassConserving => "mass_conserving",
         }
     }
 
@@ -63,6 +84,8 @@ impl Reference {
         match self {
             Reference::PaperMesh => "finite (paper mesh)",
             Reference::Converged => "finite (converged)",
+            Reference::FedReynolds => "finite, fed (reynolds)",
+            Reference::MassConserving => "finite, fed (mass-conserving)",
         }
     }
 
@@ -78,6 +101,16 @@ impl Reference {
             Reference::Converged => {
                 options.mesh = FiniteMesh::Adaptive;
                 options.accuracy = 1e-3;
+            }
+            Reference::FedReynolds | Reference::MassConserving => {
+                options.mesh = FiniteMesh::Paper;
+                (options.n_theta, options.n_z) = FED_CELLS;
+                options.supply = PIN_FEED;
+                options.cavitation = if self == Reference::MassConserving {
+                    Cavitation::MassConserving
+                } else {
+                    Cavitation::Reynolds
+                };
             }
         }
         options
@@ -102,7 +135,8 @@ struct Run {
     result: CaseResult,
 }
 
-/// The 5th revolution (the paper compares after 4): crank angle in [8π, 10π].
+/// The last whole revolution (the paper runs 5 and compares the 5th): crank angle in
+/// [2π(n − 1), 2πn].
 fn compared_window(case: &Case) -> (f64, f64) {
     let last = case.revolutions.floor().max(1.0);
     (TAU * (last - 1.0), TAU * last)
@@ -122,12 +156,12 @@ pub fn reproduce(
     let mut runs: Vec<Run> = Vec::new();
     for &ld in &options.ratios {
         for &model in &options.models {
-            let references: &[Option<Reference>] = if model == ModelChoice::Finite {
-                &[Some(Reference::PaperMesh), Some(Reference::Converged)]
+            let references: Vec<Option<Reference>> = if model == ModelChoice::Finite {
+                Reference::RUNS.map(Some).to_vec()
             } else {
-                &[None]
+                vec![None]
             };
-            for &reference in references {
+            for reference in references {
                 let mut case = options.template.clone();
                 case.model = model;
                 case.geometry = BearingGeometry::paper(ld);
@@ -203,6 +237,19 @@ pub fn reproduce(
     Ok(report)
 }
 
+/// "the 5th revolution", for the window [8π, 10π].
+fn revolution_name(window: (f64, f64)) -> String {
+    let n = (window.1 / TAU).round() as u64;
+    let suffix = match (n % 10, n % 100) {
+        (1, 11) | (2, 12) | (3, 13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("the {n}{suffix} revolution")
+}
+
 fn coupling_name(coupling: &CaseCoupling) -> &'static str {
     match coupling {
         CaseCoupling::Fmi(Coupling::ZeroOrderHold { .. }) => "zoh",
@@ -236,8 +283,9 @@ fn write_outputs(
     .unwrap();
     writeln!(report, "{}", settings_text(options, window)).unwrap();
 
-    let by_ratio: BTreeMap<String, Vec<&Run>> = runs.iter().fold(BTreeMap::new(), |mut m, r| {
-        m.entry(format!("{:.1}", r.ld)).or_default().push(r);
+    // Grouped by the exact L/D (in millionths: 0.2 and 0.25 are two groups), in order.
+    let by_ratio: BTreeMap<i64, Vec<&Run>> = runs.iter().fold(BTreeMap::new(), |mut m, r| {
+        m.entry((r.ld * 1e6).round() as i64).or_default().push(r);
         m
     });
     writeln!(
@@ -246,7 +294,7 @@ fn write_outputs(
     )
     .unwrap();
     writeln!(report, "{}", EQ_26_TEXT).unwrap();
-    for (key, ratio_runs) in &by_ratio {
+    for ratio_runs in by_ratio.values() {
         let ld = ratio_runs[0].ld;
         let reference_run = |reference: Reference, short_bearing_equation: bool| {
             ratio_runs.iter().find(|r| {
@@ -289,7 +337,7 @@ fn write_outputs(
             }
             main
         };
-        writeln!(report, "### L/D = {key}\n").unwrap();
+        writeln!(report, "### L/D = {ld}\n").unwrap();
         writeln!(report, "{TABLE_HEAD}").unwrap();
         for run in ratio_runs.iter().filter(|r| r.model != ModelChoice::Finite) {
             let paper_mesh = errors_of(run, Reference::PaperMesh, false);
@@ -321,7 +369,7 @@ fn write_outputs(
             if reference_run(Reference::PaperMesh, true).is_some() {
                 let paper_mesh = errors_of(dynamic, Reference::PaperMesh, true);
                 let converged = errors_of(dynamic, Reference::Converged, true);
-                writeln!(report, "Table 8 (Dynamic against the FVM solution of the short-bearing equation, L/D = {key}):\n").unwrap();
+                writeln!(report, "Table 8 (Dynamic against the FVM solution of the short-bearing equation, L/D = {ld}):\n").unwrap();
                 writeln!(report, "{TABLE_HEAD}").unwrap();
                 writeln!(
                     report,
@@ -332,6 +380,24 @@ fn write_outputs(
                 )
                 .unwrap();
             }
+        }
+        if let Some(mass_conserving) = reference_run(Reference::MassConserving, false) {
+            writeln!(
+                report,
+                "Against the mass-conserving film (fed pin, L/D = {ld}), %:\n\n\
+                 | model | εx | εy | Fx | Fy |\n|---|---|---|---|---|"
+            )
+            .unwrap();
+            for run in ratio_runs.iter().filter(|r| {
+                r.reference != Some(Reference::MassConserving) && !r.short_bearing_equation
+            }) {
+                let e = errors_of(run, Reference::MassConserving, false);
+                writeln!(report, "| {} | {} |", run.label, cells(e)).unwrap();
+            }
+            if let Some(fed) = reference_run(Reference::FedReynolds, false) {
+                writeln!(report, "\n{}", film_history_text(fed, mass_conserving, window)).unwrap();
+            }
+            writeln!(report).unwrap();
         }
     }
 
@@ -378,8 +444,8 @@ fn write_outputs(
         writeln!(report, "{}", fidelity::markdown(fidelity_rows)).unwrap();
     }
 
-    writeln!(report, "## Figures (5th revolution)\n").unwrap();
-    for (key, ratio_runs) in &by_ratio {
+    writeln!(report, "## Figures ({})\n", revolution_name(window)).unwrap();
+    for ratio_runs in by_ratio.values() {
         let windows: Vec<(String, Vec<CommunicationPoint>)> = ratio_runs
             .iter()
             .map(|r| (r.label.clone(), errors::window(&r.result.samples, window)))
@@ -391,7 +457,7 @@ fn write_outputs(
         let clearance = BearingGeometry::paper(ratio_runs[0].ld).clearance_m;
         let paths = plots::figures_for_ratio(out, ratio_runs[0].ld, clearance, &curves)
             .map_err(MasterError::Protocol)?;
-        writeln!(report, "### L/D = {key}\n").unwrap();
+        writeln!(report, "### L/D = {}\n", ratio_runs[0].ld).unwrap();
         for path in paths {
             let name = path.file_name().unwrap().to_string_lossy();
             writeln!(report, "![{name}]({name})").unwrap();
@@ -412,6 +478,55 @@ fn write_outputs(
     Ok(out.join("REPORT.md"))
 }
 
+/// The thinnest film of a run over `window`: (h_min [m], crank angle in the revolution [deg],
+/// direction of the line of centres [deg from +X]).
+fn thinnest_film(samples: &[CommunicationPoint], window: (f64, f64)) -> Option<(f64, f64, f64)> {
+    errors::window(samples, window)
+        .iter()
+        .min_by(|a, b| a.h_min_m.total_cmp(&b.h_min_m))
+        .map(|p| {
+            (
+                p.h_min_m,
+                (p.q_rad.to_degrees()).rem_euclid(360.0),
+                p.e_m.y.atan2(p.e_m.x).to_degrees(),
+            )
+        })
+}
+
+/// What the film history changes at the pin, in words, from the two fed runs.
+fn film_history_text(reynolds: &Run, mass_conserving: &Run, window: (f64, f64)) -> String {
+    let (Some(r), Some(m)) = (
+        thinnest_film(&reynolds.result.samples, window),
+        thinnest_film(&mass_conserving.result.samples, window),
+    ) else {
+        return String::new();
+    };
+    let change = 100.0 * (m.0 / r.0 - 1.0);
+    let thinner = if change < 0.0 { "thinner" } else { "thicker" };
+    let peak = |run: &Run| {
+        errors::window(&run.result.samples, window)
+            .iter()
+            .filter_map(|p| p.film.cavitated_area_fraction)
+            .fold(0.0_f64, f64::max)
+    };
+    format!(
+        "With its film history the mass-conserving film is thinnest at {:.2} µm, at crank \
+         angle {:.0}° with the line of centres at {:.0}° from +X; the Reynolds film with the \
+         same feed, which refills the moment its pressure would turn positive, at {:.2} µm, \
+         {:.0}°, {:.0}°: {:.1} % {thinner}. Up to {:.0} % of the mass-conserving film's \
+         surface is cavitated over the revolution, {:.0} % of the Reynolds film's.",
+        1e6 * m.0,
+        m.1,
+        m.2,
+        1e6 * r.0,
+        r.1,
+        r.2,
+        change.abs(),
+        100.0 * peak(mass_conserving),
+        100.0 * peak(reynolds),
+    )
+}
+
 /// The head of the global-error tables: ours against each reference, and the paper's.
 const TABLE_HEAD: &str = "| model | εx vs paper mesh | εy | Fx | Fy | εx vs converged | εy | Fx | Fy | paper εx | paper εy | paper Fx | paper Fy |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|";
 
@@ -425,7 +540,7 @@ Eq. 26 as printed can be read two ways: the square root over each whole sum (the
 values) or over each term (Σ|Δ| / Σ|ref|). The paper sums over NP points in time; with a free \
 crank that slows differently in each model, comparing at the same instants and at the same \
 crank angles also differ. The tables below show the ratio of RMS values at the same instants \
-(uniform in time over the reference's 5th revolution): it is the paper's stated basis and the \
+(uniform in time over the reference's last revolution): it is the paper's stated basis and the \
 usual relative RMS error. `global_errors.csv` lists all four combinations (columns `reading` = \
 rms_ratio | abs_sum, `basis` = time | crank_angle; `reference_equation` = short_bearing for \
 Table 8's references, which solve the short-bearing equation by the same FVM).\n";
@@ -454,7 +569,7 @@ fn settings_text(options: &StudyOptions, window: (f64, f64)) -> String {
     format!(
         "Settings: paper's mechanism (Table 1) and bearing (Table 2); free crank from 250 rad/s at \
 top dead centre, gravity along +X; {} revolutions, compared over crank angle [{:.2}, {:.2}] rad \
-(the 5th revolution) at {} samples per revolution; coupling `{}`; mechanism rtol {:e}; Dynamic \
+({}) at {} samples per revolution; coupling `{}`; mechanism rtol {:e}; Dynamic \
 quadrature {:?}; Finite cavitation {:?}. References for Eq. 26: our Finite model (FVM with \
 p ≥ 0 complementarity) on the paper's mesh (30 × 30 cells fixed in the bearing) and on the \
 adaptive mesh at accuracy 1e-3 (converged).\n\nMachine: {} ({} cores available to the \
@@ -462,6 +577,7 @@ process).\n",
         case.revolutions,
         window.0,
         window.1,
+        revolution_name(window),
         case.points_per_revolution,
         coupling_name(&case.coupling),
         case.integrator_rtol,
