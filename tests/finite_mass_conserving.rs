@@ -3,8 +3,8 @@
 //! refilled, and bad input.
 
 use lubejoint::physics::{
-    BearingGeometry, Cavitation, FilmModel, FilmOutput, Finite, FiniteMesh, FiniteOptions,
-    Kinematics, Supply,
+    BearingGeometry, Cavitation, FilmError, FilmModel, FilmOutput, Finite, FiniteMesh,
+    FiniteOptions, Kinematics, Supply,
 };
 use nalgebra::Vector2;
 use std::f64::consts::{PI, TAU};
@@ -520,4 +520,111 @@ fn half_frequency_whirl_keeps_the_uniform_fill() {
     println!("half-frequency whirl: L1 errors {errors:.3?}, observed orders {orders:.3?}");
     assert!(orders.iter().all(|&p| p > 0.55), "orders {orders:?}");
     assert!(orders.last().unwrap() > &0.85, "orders {orders:?}");
+}
+
+/// Bad input to the mass-conserving film: every case is an error naming the value, and a
+/// refused step leaves the film content (and the last step's bookkeeping) as they were.
+#[test]
+fn bad_input_is_refused_by_name() {
+    let g = BearingGeometry::paper(0.5);
+    let c = g.clearance_m;
+    let o = options(24, 6, Cavitation::MassConserving, Supply::None);
+    let good = Kinematics::new([0.5 * c, 0.0], [0.0, 0.1 * c * OMEGA], OMEGA);
+    let dt = 1e-4;
+    let mut model = Finite::new(g, o).unwrap();
+    model.advance(&good, dt).unwrap();
+    let content = model.film_fractions().unwrap().to_vec();
+    let message = |e: FilmError| e.to_string();
+
+    for step in [0.0, -1e-4, f64::NAN, f64::INFINITY] {
+        let error = model.advance(&good, step).unwrap_err();
+        assert!(
+            matches!(error, FilmError::InvalidParameter { name: "step", value, .. }
+                if value.to_bits() == step.to_bits()),
+            "{error:?}"
+        );
+        assert!(message(error).contains(&format!("step = {step}")));
+    }
+    let nan = f64::NAN;
+    for (name, k) in [
+        ("e_x", Kinematics::new([nan, 0.0], [0.0; 2], OMEGA)),
+        ("e_y", Kinematics::new([0.0, nan], [0.0; 2], OMEGA)),
+        ("v_x", Kinematics::new([0.0; 2], [nan, 0.0], OMEGA)),
+        (
+            "v_y",
+            Kinematics::new([0.0; 2], [0.0, f64::INFINITY], OMEGA),
+        ),
+        ("omega", Kinematics::new([0.0; 2], [0.0; 2], nan)),
+    ] {
+        let error = model.advance(&k, dt).unwrap_err();
+        assert!(
+            matches!(error, FilmError::NonFiniteInput { name: n, .. } if n == name),
+            "{name}: {error:?}"
+        );
+        assert!(message(error).contains(name));
+        assert!(matches!(
+            model.evaluate(&k),
+            Err(FilmError::NonFiniteInput { .. })
+        ));
+    }
+    // |e| ≥ c, and |e| < c with e + vΔt outside (the step's end must be inside too).
+    for (eps, k) in [
+        (1.0, Kinematics::new([c, 0.0], [0.0; 2], OMEGA)),
+        (1.5, Kinematics::new([0.0, -1.5 * c], [0.0; 2], OMEGA)),
+        (
+            1.05,
+            Kinematics::new([0.95 * c, 0.0], [0.1 * c / dt, 0.0], OMEGA),
+        ),
+    ] {
+        let error = model.advance(&k, dt).unwrap_err();
+        assert!(
+            matches!(error, FilmError::FilmCollapse { eps: e } if (e - eps).abs() < 1e-12),
+            "{error:?}"
+        );
+        assert!(message(error).contains("eps = 1"));
+    }
+    assert_eq!(model.film_fractions().unwrap(), content.as_slice());
+    assert!(
+        model.last_film_step().is_none(),
+        "a refused step reports no bookkeeping"
+    );
+    // The model still steps after the refusals.
+    model.advance(&good, dt).unwrap();
+
+    for fill in [-0.1, 1.5, f64::NAN] {
+        let o = FiniteOptions {
+            initial_fill: fill,
+            ..o
+        };
+        let error = Finite::new(g, o).unwrap_err();
+        assert!(
+            matches!(
+                error,
+                FilmError::InvalidParameter {
+                    name: "initial_fill",
+                    ..
+                }
+            ),
+            "{error:?}"
+        );
+        assert!(message(error).contains(&format!("initial_fill = {fill}")));
+    }
+    for ambient in [-1.0, -1e5, f64::NAN, f64::INFINITY] {
+        let o = FiniteOptions {
+            ambient_pressure_pa: ambient,
+            ..o
+        };
+        let error = Finite::new(g, o).unwrap_err();
+        assert!(
+            matches!(
+                error,
+                FilmError::InvalidParameter {
+                    name: "ambient_pressure",
+                    ..
+                }
+            ),
+            "{error:?}"
+        );
+        assert!(message(error).contains(&format!("ambient_pressure = {ambient}")));
+    }
 }
