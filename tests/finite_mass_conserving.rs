@@ -628,3 +628,60 @@ fn bad_input_is_refused_by_name() {
         assert!(message(error).contains(&format!("ambient_pressure = {ambient}")));
     }
 }
+
+/// What the mesh fixed in the bearing costs in accuracy. The mass-conserving film needs uniform
+/// cells that do not turn with the line of centres (their content is never remapped); the
+/// steady test above shows its fed film is the `reynolds` film on the paper mesh, so the
+/// paper mesh's error is its error. Against the converged force of tests/finite_accuracy.rs
+/// (320 × 96 cells graded toward h_min, itself within about 0.05 %), in rotation with the
+/// line of centres at 0.7 rad (between faces), L/D 0.5, n_z = 96 so that the θ error shows:
+/// the relative error times n_theta² must stay below FIXED_THETA_ERROR = 40 of
+/// src/physics/finite/mesh_layout.rs, which sizes the mass-conserving adaptive mesh from it.
+/// Printed beside it: the error of the turning mesh graded toward h_min (the adaptive mesh's
+/// θ cells) with the same counts.
+#[test]
+fn fixed_mesh_accuracy() {
+    let g = BearingGeometry::paper(0.5);
+    let c = g.clearance_m;
+    let reference = FiniteOptions {
+        mesh: FiniteMesh::Uniform,
+        n_theta: 320,
+        n_z: 96,
+        theta_grading: 0.95,
+        ..FiniteOptions::default()
+    };
+    let force =
+        |o: FiniteOptions, k: &Kinematics| Finite::new(g, o).unwrap().evaluate(k).unwrap().force_n;
+    let (s, co) = 0.7_f64.sin_cos();
+    let mut worst = 0.0_f64;
+    for eps in [0.3, 0.5, 0.7, 0.9] {
+        let k = Kinematics::new([eps * c * co, eps * c * s], [0.0; 2], OMEGA);
+        let converged = force(reference, &k);
+        let error = |o: FiniteOptions| (force(o, &k) - converged).norm() / converged.norm();
+        let fixed = |n_theta: usize| FiniteOptions {
+            n_theta,
+            n_z: 96,
+            ..reynolds_options(n_theta, 96, Supply::None)
+        };
+        let mut line = format!("eps {eps}: fixed mesh error x n_theta^2:");
+        for n in [32, 64, 128] {
+            let scaled = error(fixed(n)) * (n * n) as f64;
+            worst = worst.max(scaled);
+            line += &format!(" {scaled:.1} ({n})");
+        }
+        // The turning mesh graded as the adaptive one is, with the same counts.
+        let graded = |n_theta: usize| FiniteOptions {
+            theta_grading: 0.95,
+            ..options(n_theta, 96, Cavitation::Reynolds, Supply::None)
+        };
+        for n in [32, 64] {
+            line += &format!(
+                "; {n} cells: fixed {:.2e}, turning graded {:.2e}",
+                error(fixed(n)),
+                error(graded(n))
+            );
+        }
+        println!("{line}");
+    }
+    assert!(worst < 40.0, "worst error x n^2 {worst}");
+}
