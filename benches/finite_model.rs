@@ -9,6 +9,12 @@
 //! default accuracy beside the Dynamic model on the same states.
 //!
 //! supply/*: the same warm evaluations with each oil supply (Reynolds cavitation).
+//!
+//! mass_conserving/*: one warm mass-conserving `advance` beside one warm `reynolds` `evaluate`
+//! on the same cells along the same trajectory (fed at the max-film line, ends at 1e5 Pa, so
+//! the film neither starves nor fills over the many orbits a measurement takes): the paper's
+//! 30 × 30 mesh, and the default (adaptive) meshes, where the mass-conserving film's fixed
+//! cells are more numerous than the turning graded ones `reynolds` gets.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lubejoint::physics::{
@@ -186,5 +192,110 @@ fn supply_bench(crit: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_run, bench, supply_bench);
+/// A mass-conserving step against a Reynolds evaluation, side by side.
+fn mass_conserving_bench(crit: &mut Criterion) {
+    let g = BearingGeometry::paper(0.5);
+    let path = trajectory(&g);
+    // The trajectory's 2000 points span one orbit of the 50 rad/s whirl.
+    let step_s = std::f64::consts::TAU / 50.0 / path.len() as f64;
+    let base = FiniteOptions {
+        supply: Supply::MaxFilmLine { pressure_pa: 2e5 },
+        ambient_pressure_pa: 1e5,
+        ..FiniteOptions::default()
+    };
+    for (mesh_name, mesh) in [
+        ("paper30x30", FiniteMesh::Paper),
+        ("adaptive", FiniteMesh::Adaptive),
+    ] {
+        let reynolds = FiniteOptions { mesh, ..base };
+        let mass_conserving = FiniteOptions {
+            cavitation: Cavitation::MassConserving,
+            ..reynolds
+        };
+        crit.bench_function(
+            &format!("mass_conserving/{mesh_name}/reynolds_evaluate"),
+            |b| {
+                let mut m = Finite::new(g, reynolds).unwrap();
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) % path.len();
+                    black_box(m.evaluate(&path[i]).unwrap())
+                })
+            },
+        );
+        // The active-set solves a step takes (each one block-cyclic factorisation and solve):
+        // an orbit to settle, then one measured.
+        let mut m = Finite::new(g, mass_conserving).unwrap();
+        let mut solves = Vec::new();
+        for k in path.iter().cycle().take(2 * path.len()) {
+            m.advance(k, step_s).unwrap();
+            solves.push(m.last_film_step().unwrap().iterations);
+        }
+        let orbit = &solves[path.len()..];
+        println!(
+            "mass_conserving/{mesh_name}: {:.2} solves per step on average, at most {}",
+            orbit.iter().sum::<usize>() as f64 / orbit.len() as f64,
+            orbit.iter().max().unwrap()
+        );
+        crit.bench_function(&format!("mass_conserving/{mesh_name}/advance"), |b| {
+            let mut m = Finite::new(g, mass_conserving).unwrap();
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % path.len();
+                m.advance(&path[i], step_s).unwrap();
+                black_box(m.last_film_step())
+            })
+        });
+        crit.bench_function(
+            &format!("mass_conserving/{mesh_name}/advance_and_evaluate"),
+            |b| {
+                let mut m = Finite::new(g, mass_conserving).unwrap();
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) % path.len();
+                    m.advance(&path[i], step_s).unwrap();
+                    black_box(m.evaluate(&path[(i + 1) % path.len()]).unwrap())
+                })
+            },
+        );
+    }
+    // The adaptive mass-conserving film's own cells (fixed, uniform) for `reynolds` too.
+    let cells = FiniteOptions {
+        cavitation: Cavitation::MassConserving,
+        mesh: FiniteMesh::Adaptive,
+        ..base
+    };
+    let fixed = Finite::new(g, cells).unwrap();
+    let field = {
+        let mut m = fixed;
+        m.evaluate(&path[0]).unwrap();
+        m.pressure_field().unwrap()
+    };
+    let (n_theta, n_z) = (field.theta_rad.len(), field.z_m.len());
+    let same_cells = FiniteOptions {
+        mesh: FiniteMesh::Paper,
+        n_theta,
+        n_z,
+        ..base
+    };
+    crit.bench_function(
+        &format!("mass_conserving/adaptive/reynolds_evaluate_on_{n_theta}x{n_z}_fixed"),
+        |b| {
+            let mut m = Finite::new(g, same_cells).unwrap();
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % path.len();
+                black_box(m.evaluate(&path[i]).unwrap())
+            })
+        },
+    );
+}
+
+criterion_group!(
+    benches,
+    bench_run,
+    bench,
+    supply_bench,
+    mass_conserving_bench
+);
 criterion_main!(benches);
