@@ -198,10 +198,10 @@ fn largest(forces: &[Vector2<f64>]) -> f64 {
 /// fixed in the bearing): the same cavitated cells and the same force, up to the active-set
 /// tolerance (1e-10 relative). No discretisation error separates them, so the bound is 1e-9.
 ///
-/// With a pressurised supply the two differ, as they must: JFO's film reforms ahead of the
+/// With a pressurised supply the two differ, as they must: JFO's film re-forms ahead of the
 /// supply where the supply's back-flow meets the partial film (a front with ∂p/∂n ≠ 0), which
-/// Swift–Stieber cannot represent; that difference (a few 1e-3 at 1e5 Pa) is asserted to be
-/// seen, so that the agreement above is not the comparison failing to look.
+/// Swift–Stieber cannot represent; that difference (measured 3e-3 to 1.5e-2 at 1e5 Pa) is
+/// asserted to be seen, so that the agreement above is not the comparison failing to look.
 #[test]
 fn steady_fed_film_is_the_swift_stieber_film() {
     let g = BearingGeometry::paper(0.5);
