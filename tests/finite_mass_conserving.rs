@@ -438,9 +438,11 @@ fn reversing_squeeze_lags_reynolds_until_the_film_refills() {
 /// over one whirl period, ends at 1e5 Pa: the same convergence study. The cavity's oil is now
 /// carried by the first-order upwind transport, which limits the film content to order 1 at
 /// best and, where the cavity has fronts, below it; refining θ alone (n_z = 8) shows it.
-/// Measured: cells and rows refined together (16×4 … 128×32, Δt = T/200), force 1.85, 1.86
-/// (the axial error, of order 2, dominates the force); θ alone (16 … 128), force 1.51, 1.19 and
-/// volume 0.46, 0.65; the step (T/200 … T/1600 on 32×8), volume 0.92, 0.96.
+/// Measured: cells and rows refined together (16×4 … 128×32, Δt = T/200), force 1.84, 1.86
+/// (the axial error, of order 2, dominates the force) but volume only 0.01, 0.45 (not yet
+/// asymptotic: its differences hardly shrink, 4e-3, 4e-3, 3e-3 of the volume, so it is printed,
+/// not asserted); θ alone (16 … 128), force 1.51, 1.19 and volume 0.46, 0.65; the step
+/// (T/200 … T/1600 on 32×8), volume 0.92, 0.96.
 #[test]
 fn whirling_orbit_converges_in_mesh_and_step() {
     let g = BearingGeometry::paper(0.5);
