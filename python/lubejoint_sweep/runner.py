@@ -104,13 +104,45 @@ def _row(task: CaseTask, status: str, message: str, wall_s: float, metrics=None)
     return row
 
 
-def csv_to_parquet(csv_path: Path) -> bytes:
+def read_timeseries(csv_path: Path):
+    """cosim's CSV as a table of float64 columns, each field's unit in its metadata.
+
+    The second line of the CSV, a ``#`` comment, gives the units in the column order; it is
+    not data, so it is read apart and the numbers start after it.
+    """
+    import pyarrow as pa
     import pyarrow.csv as pacsv
+
+    with open(csv_path) as f:
+        names = f.readline().strip().split(",")
+        second = f.readline()
+    units = None
+    if second.startswith("#"):
+        units = [u.strip() for u in second[1:].strip().split(",")]
+        if len(units) != len(names):
+            raise ValueError(
+                f"{csv_path.name}: {len(units)} units on its second line for {len(names)} columns"
+            )
+    table = pacsv.read_csv(
+        csv_path,
+        read_options=pacsv.ReadOptions(skip_rows_after_names=1 if units else 0),
+        convert_options=pacsv.ConvertOptions(
+            column_types={name: pa.float64() for name in names}
+        ),
+    )
+    if units:
+        fields = [
+            field.with_metadata({"unit": unit}) for field, unit in zip(table.schema, units)
+        ]
+        table = table.cast(pa.schema(fields))
+    return table
+
+
+def csv_to_parquet(csv_path: Path) -> bytes:
     import pyarrow.parquet as pq
 
-    table = pacsv.read_csv(csv_path)
     sink = io.BytesIO()
-    pq.write_table(table, sink)
+    pq.write_table(read_timeseries(csv_path), sink)
     return sink.getvalue()
 
 

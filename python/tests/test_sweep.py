@@ -7,13 +7,15 @@ after another in the client (no Dask), or `cosim run --case` on the written case
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import threading
 import time
 
-import pyarrow.csv as pacsv
+import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
@@ -65,6 +67,21 @@ def direct_run(cosim, case_file, out_csv):
                           cwd=ROOT, capture_output=True, text=True)
 
 
+def assert_same_numbers(table, csv_path):
+    """The Parquet time series holds the CSV's numbers as float64, each with its unit; the
+    CSV is read here with numpy, a reader independent of the package's pyarrow one."""
+    with open(csv_path) as f:
+        names = f.readline().strip().split(",")
+        units = f.readline().lstrip("#").strip().split(",")
+    numbers = np.loadtxt(csv_path, delimiter=",", skiprows=2, ndmin=2)
+    assert table.column_names == names
+    assert numbers.shape == (table.num_rows, len(names))
+    for j, (name, unit) in enumerate(zip(names, units)):
+        field = table.schema.field(name)
+        assert field.type == pa.float64() and field.metadata == {b"unit": unit.encode()}, name
+        np.testing.assert_array_equal(table.column(name).to_numpy(), numbers[:, j], err_msg=name)
+
+
 def test_two_workers_give_exactly_the_serial_results(tmp_path, cosim, client):
     path = write_sweep(tmp_path, {"bearing.c": [1.5e-05, 2.5e-05],
                                   "mechanism.crank_speed_0": [200.0, 250.0]})
@@ -85,7 +102,7 @@ def test_two_workers_give_exactly_the_serial_results(tmp_path, cosim, client):
         out.parent.mkdir(exist_ok=True)
         done = direct_run(cosim, tmp_path / "dask" / "cases" / f"{case}.toml", out)
         assert done.returncode == 0, done.stderr
-        assert timeseries(tmp_path / "dask", case).equals(pacsv.read_csv(out))
+        assert_same_numbers(timeseries(tmp_path / "dask", case), out)
         last = json.loads(out.with_name(f"{case}.summary.json").read_text())["revolutions"][-1]
         assert {k: row[k] for k in last} == last
         assert row["min_h_min"] > 0
@@ -112,7 +129,8 @@ def test_a_case_with_a_bad_parameter_is_recorded_as_failed_and_the_others_finish
                          tmp_path / "by-hand.csv")
     assert by_hand.returncode != 0
     assert bad["message"] == by_hand.stderr.strip().splitlines()[-1]
-    assert "bearing.c" in bad["message"] and "-1e-05" in bad["message"].replace("-1e-5", "-1e-05")
+    named = re.search(r"bearing\.c = (\S+):", bad["message"])
+    assert named and float(named.group(1)) == -1e-05, bad["message"]
 
 
 def test_a_hanging_case_is_ended_by_the_timeout_with_its_whole_process_group(
