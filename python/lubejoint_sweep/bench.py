@@ -11,14 +11,14 @@
 
 from __future__ import annotations
 
-import os
 import stat
 import statistics
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
-from .execute import dask_client, find_cosim, run_sweep, workspace_root
+from .execute import dask_client, find_cosim, run_sweep, usable_cores, workspace_root
 from .runner import CaseTask, run_case
 from .spec import load
 
@@ -44,13 +44,30 @@ def add_arguments(parser) -> None:
     parser.add_argument("--cosim", help="the cosim executable (default: the workspace's release build)")
 
 
-def _timed_sweep(sweep, client, out: Path, cosim: str) -> float:
+@dataclass
+class Timing:
+    elapsed_s: float
+    # The sum of the cases' own wall times (cosim start to exit, on their workers).
+    case_s: float
+
+
+def _timed_sweep(sweep, client, out: Path, cosim: str) -> Timing:
+    import pyarrow.parquet as pq
+
     start = time.perf_counter()
     outcome = run_sweep(sweep, out, client=client, cosim=cosim, progress=False)
     elapsed = time.perf_counter() - start
     if outcome.ok != len(sweep.cases()):
         raise RuntimeError(f"bench sweep had failures: {outcome}; see {out}/summary.csv")
-    return elapsed
+    case_s = sum(pq.read_table(out / "summary.parquet", columns=["wall_s"])["wall_s"].to_pylist())
+    return Timing(elapsed, case_s)
+
+
+def _load_average() -> str:
+    try:
+        return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    except OSError:
+        return "unknown"
 
 
 def main(args) -> int:
@@ -58,6 +75,7 @@ def main(args) -> int:
     sweep = load(args.sweep)
     sweep.metrics = []  # the figures are not what is timed
     n_cases = len(sweep.cases())
+    load_before = _load_average()
     with tempfile.TemporaryDirectory(prefix="lubejoint-sweep-bench-") as tmp:
         tmp = Path(tmp)
         times = {}
@@ -67,8 +85,16 @@ def main(args) -> int:
                     _timed_sweep(sweep, client, tmp / f"w{workers}-r{r}", cosim)
                     for r in range(args.rounds)
                 ]
-        median = {w: statistics.median(t) for w, t in times.items()}
+        load_after_speedup = _load_average()
+        median = {w: statistics.median(t.elapsed_s for t in ts) for w, ts in times.items()}
+        case_median = {w: statistics.median(t.case_s for t in ts) for w, ts in times.items()}
         speedup = median[1] / median[2]
+        # The speed-up splits into how busy the two workers were (1: a cosim always running on
+        # each; less: time lost to scheduling, transfers and the last case alone) and how much
+        # slower each case ran beside another (1: the cores were free; more: they were shared,
+        # with each other's memory traffic or with other load on the machine).
+        busy = case_median[2] / (2 * median[2])
+        slowdown = case_median[2] / case_median[1]
 
         noop = tmp / "noop-cosim"
         noop.write_text(NOOP_COSIM)
@@ -97,11 +123,14 @@ def main(args) -> int:
     per_case_serial_ms = 1e3 * serial_s / len(tasks)
     per_case_dask_ms = 1e3 * dask_s / len(tasks)
     overhead_ms = per_case_dask_ms - per_case_serial_ms
-    print(f"sweep {args.sweep}: {n_cases} cases, cosim {cosim}, {os.cpu_count()} cores")
-    for workers, t in times.items():
-        print(f"  {workers} worker(s): " + ", ".join(f"{x:.2f} s" for x in t)
-              + f" (median {median[workers]:.2f} s)")
-    print(f"  speed-up 2 vs 1 worker: {speedup:.2f}x")
+    print(f"sweep {args.sweep}: {n_cases} cases, cosim {cosim}, {usable_cores()} cores, "
+          f"load average before {load_before}, after {load_after_speedup}")
+    for workers, ts in times.items():
+        print(f"  {workers} worker(s): " + ", ".join(f"{t.elapsed_s:.2f} s" for t in ts)
+              + f" (median {median[workers]:.2f} s; cases' own wall times summed: median "
+              f"{case_median[workers]:.2f} s)")
+    print(f"  speed-up 2 vs 1 worker: {speedup:.2f}x = 2 x busy {busy:.2f} / "
+          f"per-case slowdown {slowdown:.2f}")
     print(f"no-op cases: {len(tasks)}; serial {per_case_serial_ms:.1f} ms/case, "
           f"1 Dask worker {per_case_dask_ms:.1f} ms/case; "
           f"scheduling overhead {overhead_ms:.1f} ms/case")

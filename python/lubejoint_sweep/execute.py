@@ -120,6 +120,14 @@ def _store(out_dir: Path, case: Case, result: CaseResult) -> dict:
     return row
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (its affinity mask, e.g. a batch job's share)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
 @contextlib.contextmanager
 def dask_client(scheduler: str | None, workers: int | None):
     """A client of the cluster at ``scheduler``, or of a new local one."""
@@ -129,13 +137,15 @@ def dask_client(scheduler: str | None, workers: int | None):
         with Client(scheduler) as client:
             yield client
         return
-    n = workers or os.cpu_count() or 1
+    n = workers or usable_cores()
+    # Loopback only, and the scheduler's HTTP server on a free port: the default, 8787, is
+    # taken by any other cluster on the machine.
     with LocalCluster(
         n_workers=n,
         threads_per_worker=1,
         processes=True,
         host="127.0.0.1",
-        dashboard_address=None,
+        dashboard_address="127.0.0.1:0",
     ) as cluster, Client(cluster) as client:
         yield client
 
