@@ -12,9 +12,9 @@
 //!   (`python/tests`), each pytest in the venv, then `memcheck`; prints the counts of each and
 //!   their total
 //! * `fmpy`     `fmu`, then the fmpy harness alone
-//! * `sweep`    `fmu`, then `python -m lubejoint_sweep sweep <args>` in the venv: a parameter
-//!   sweep of cases on Dask (python/, the README's sweep section)
-//! * `sweep-bench` `fmu`, then `python -m lubejoint_sweep bench <args>`: the sweep's speed-up
+//! * `sweep`    `fmu` if fmu-build/ is missing or stale, then `python -m lubejoint_sweep sweep
+//!   <args>` in the venv: a parameter sweep of cases on Dask (python/, the README's sweep section)
+//! * `sweep-bench` the same, then `python -m lubejoint_sweep bench <args>`: the sweep's speed-up
 //!   on 2 workers and its scheduling overhead per case
 //! * `memcheck` a full life cycle of every FMU under valgrind memcheck (no error, no leak)
 //! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
@@ -104,10 +104,8 @@ fn main() -> ExitCode {
         Some("cross-check") => fmu::build_fmus().and_then(|a| cross_check::cross_check(&a)),
         Some("test") => test(&args[1..]),
         Some("fmpy") => fmu::build_fmus().and_then(|_| harness::pytest(harness::FMPY).1),
-        Some("sweep") => fmu::build_fmus().and_then(|_| sweep::package("sweep", &args[1..])),
-        Some("sweep-bench") => {
-            fmu::build_fmus().and_then(|_| sweep::package("bench", &args[1..]))
-        }
+        Some("sweep") => sweep::package("sweep", &args[1..]),
+        Some("sweep-bench") => sweep::package("bench", &args[1..]),
         Some("memcheck") => memcheck::memcheck(),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         Some("bench") => fmu::build_fmus().and_then(|_| fmu::cosim("bench", &args[1..])),

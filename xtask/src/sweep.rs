@@ -1,7 +1,7 @@
 //! `cargo xtask sweep` and `sweep-bench`: the sweep package (`python/`) in the venv, with the
-//! release `cosim` it runs each case with.
+//! release `cosim` it runs each case with and the FMUs that cosim loads.
 
-use crate::fmu::target_dir;
+use crate::fmu::{build_fmus, target_dir};
 use crate::harness::build_cosim;
 use crate::system::run;
 use crate::validate::venv;
@@ -12,6 +12,7 @@ use std::process::Command;
 /// `python -m lubejoint_sweep <command> <extra>`, in the caller's directory so that relative
 /// paths in `extra` mean what they say.
 pub fn package(command: &str, extra: &[String]) -> Result {
+    ensure_fmus()?;
     let venv = venv()?;
     build_cosim()?;
     let mut args = extra.to_vec();
@@ -25,6 +26,21 @@ pub fn package(command: &str, extra: &[String]) -> Result {
         .args(["-m", "lubejoint_sweep", command])
         .args(&args)
         .env("LUBEJOINT_COSIM", target_dir().join("release/cosim")))
+}
+
+/// The packaged FMUs, rebuilt only when missing or older than the source: a sweep reruns
+/// often, and every case of it loads the same two archives.
+fn ensure_fmus() -> Result {
+    match crate::source_stamp::check_fresh(&root()) {
+        Ok(()) => {
+            eprintln!("xtask: fmu-build/ is current, not rebuilding the FMUs");
+            Ok(())
+        }
+        Err(why) => {
+            eprintln!("xtask: {why}; building them");
+            build_fmus().map(|_| ())
+        }
+    }
 }
 
 /// `results/sweeps/<stem of the sweep file>` (git-ignored) for `cargo xtask sweep SWEEP.toml`
