@@ -153,7 +153,8 @@ def dask_client(scheduler: str | None, workers: int | None):
 def _progress(total: int, enabled: bool):
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="case", desc="sweep", disable=not enabled, file=sys.stderr)
+    return tqdm(total=total, unit="case", desc="sweep", disable=not enabled or total == 0,
+                file=sys.stderr)
 
 
 def run_sweep(

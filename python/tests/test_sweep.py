@@ -145,10 +145,26 @@ echo "$(ps -o pgid= $$)" >> {groups}
 """)
     base = TINY_CASE.replace('model = "dynamic"', 'model = "finite"\nmesh = "paper"')
     path = write_sweep(tmp_path, {"run.revolutions": [0.05, 10000.0]}, base=base, timeout_s=8.0)
+    rows = tmp_path / "out" / "rows"
+    seen = {}
+
+    def watch():
+        # Results go to disk as they arrive: the quick case's row is there while the other
+        # case still runs.
+        deadline = time.monotonic() + 60
+        while not (rows / "case0000.json").exists() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        seen.update(quick=(rows / "case0000.json").exists(),
+                    hung=(rows / "case0001.json").exists())
+
+    watcher = threading.Thread(target=watch, daemon=True)
+    watcher.start()
     start = time.monotonic()
     outcome = run_sweep(load(path), tmp_path / "out", client=client, cosim=wrapper,
                         progress=False)
     elapsed = time.monotonic() - start
+    watcher.join(timeout=5)
+    assert seen == {"quick": True, "hung": False}
     assert (outcome.ok, outcome.timeout) == (1, 1)
     table = pq.read_table(tmp_path / "out" / "summary.parquet").to_pylist()
     hung = table[1]
@@ -251,11 +267,13 @@ def _wait_for(predicate, what, timeout_s=60.0):
 
 
 def test_a_sweep_through_a_scheduler_and_two_workers_started_by_hand(tmp_path, cosim):
-    dask = os.path.join(os.path.dirname(sys.executable), "dask")
+    # `python -m dask`, not the `dask` script: the script's #! line names the interpreter of the
+    # venv it was installed into, which is not this one in a copied venv.
+    dask = [sys.executable, "-m", "dask"]
     scheduler_file = tmp_path / "scheduler.json"
     quiet = dict(stdout=subprocess.DEVNULL, stderr=open(tmp_path / "dask.log", "w"))
     processes = [subprocess.Popen(
-        [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+        [*dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
          "--scheduler-file", str(scheduler_file)], **quiet)]
     try:
         _wait_for(scheduler_file.exists, "the scheduler file")
@@ -264,13 +282,14 @@ def test_a_sweep_through_a_scheduler_and_two_workers_started_by_hand(tmp_path, c
         assert address.startswith("tcp://127.0.0.1:")
         for name in ("w1", "w2"):
             processes.append(subprocess.Popen(
-                [dask, "worker", address, "--name", name, "--nworkers", "1", "--nthreads", "1",
+                [*dask, "worker", address, "--name", name, "--nworkers", "1", "--nthreads", "1",
                  "--host", "127.0.0.1", "--no-dashboard"], **quiet))
         from distributed import Client
 
         with Client(address) as client:
             client.wait_for_workers(2, timeout=60)
             workers = set(client.scheduler_info()["workers"])
+        assert all(w.startswith("tcp://127.0.0.1:") for w in workers), workers
 
         path = write_sweep(tmp_path, {"bearing.c": [1.5e-05, 2e-05, 2.5e-05, 3e-05]})
         done = subprocess.run(
