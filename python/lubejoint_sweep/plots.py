@@ -29,8 +29,18 @@ def _metric(row: dict, metric: str) -> float:
     return float(value) if isinstance(value, (int, float)) else math.nan
 
 
+def _varied(sweep) -> list[str]:
+    """The keys that take more than one value: one held fixed (e.g. the model of a sweep of
+    one model) makes a map one cell wide, it is a label, not an axis."""
+    keys = []
+    for key in sweep.keys:
+        if sweep.sample == "lhs" or len({repr(v) for v in sweep.vary[key]}) > 1:
+            keys.append(key)
+    return keys
+
+
 def write(directory: Path, rows: list[dict], sweep) -> list[Path]:
-    keys = sweep.keys
+    keys = _varied(sweep)
     if len(keys) < 2 or not rows:
         return []
     import matplotlib

@@ -83,8 +83,10 @@ def assert_same_numbers(table, csv_path):
 
 
 def test_two_workers_give_exactly_the_serial_results(tmp_path, cosim, client):
+    # A key held at one value is a column of the summary but no axis of a figure.
     path = write_sweep(tmp_path, {"bearing.c": [1.5e-05, 2.5e-05],
-                                  "mechanism.crank_speed_0": [200.0, 250.0]})
+                                  "mechanism.crank_speed_0": [200.0, 250.0],
+                                  "bearing.model": ["dynamic"]})
     sweep = load(path)
     serial = run_sweep(sweep, tmp_path / "serial", serial=True, cosim=cosim, progress=False)
     dask = run_sweep(sweep, tmp_path / "dask", client=client, cosim=cosim, progress=False)
@@ -109,8 +111,8 @@ def test_two_workers_give_exactly_the_serial_results(tmp_path, cosim, client):
     figures = sorted(p.name for p in (tmp_path / "dask" / "figures").iterdir())
     assert figures == ["min_h_min__bearing_c__mechanism_crank_speed_0.png"]
     header = (tmp_path / "dask" / "summary.csv").read_text().splitlines()[0].split(",")
-    assert header[:6] == ["case", "bearing.c", "mechanism.crank_speed_0", "status", "message",
-                          "wall_s"]
+    assert header[:7] == ["case", "bearing.c", "mechanism.crank_speed_0", "bearing.model",
+                          "status", "message", "wall_s"]
     assert "min_h_min" in header and "max_p_max" in header
 
 
