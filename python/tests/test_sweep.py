@@ -171,8 +171,10 @@ echo "$(ps -o pgid= $$)" >> {groups}
     table = pq.read_table(tmp_path / "out" / "summary.parquet").to_pylist()
     hung = table[1]
     assert hung["status"] == "timeout" and "timeout of 8 s" in hung["message"]
-    assert 8.0 <= hung["wall_s"] < 12.0
-    assert elapsed < 30.0
+    # Not before the timeout, and well before the hours the case would take: the kill waits
+    # up to 5 s for the pipes to close, the rest is slack for a loaded machine.
+    assert 8.0 <= hung["wall_s"] < 20.0
+    assert elapsed < 60.0
     for pgid in {int(line) for line in groups.read_text().split()}:
         _wait_for(lambda: not live_members(pgid), f"process group {pgid} to end", 10.0)
 
