@@ -199,7 +199,11 @@ def run_sweep(
     ]
 
     counts = {"ok": 0, "failed": 0, "timeout": 0}
-    with _progress(len(tasks), progress) as bar:
+    with contextlib.ExitStack() as stack:
+        # The cluster first: the bar's rate is that of the cases, not of starting workers.
+        if tasks and not serial and client is None:
+            client = stack.enter_context(dask_client(scheduler, workers))
+        bar = stack.enter_context(_progress(len(tasks), progress))
 
         def finished(case: Case, result: CaseResult) -> None:
             row = _store(out_dir, case, result)
@@ -211,10 +215,7 @@ def run_sweep(
             for task in tasks:
                 finished(by_id[task.case_id], run_case(task))
         elif tasks:
-            with contextlib.ExitStack() as stack:
-                if client is None:
-                    client = stack.enter_context(dask_client(scheduler, workers))
-                _run_on_dask(client, tasks, by_id, finished)
+            _run_on_dask(client, tasks, by_id, finished)
 
     rows = [row for row in (read_row(out_dir, case) for case in cases) if row is not None]
     summary.write(out_dir, rows, sweep.keys)
