@@ -120,6 +120,14 @@ def _store(out_dir: Path, case: Case, result: CaseResult) -> dict:
     return row
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (its affinity mask, e.g. a batch job's share)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
 @contextlib.contextmanager
 def dask_client(scheduler: str | None, workers: int | None):
     """A client of the cluster at ``scheduler``, or of a new local one."""
@@ -129,13 +137,15 @@ def dask_client(scheduler: str | None, workers: int | None):
         with Client(scheduler) as client:
             yield client
         return
-    n = workers or os.cpu_count() or 1
+    n = workers or usable_cores()
+    # Loopback only, and the scheduler's HTTP server on a free port: the default, 8787, is
+    # taken by any other cluster on the machine.
     with LocalCluster(
         n_workers=n,
         threads_per_worker=1,
         processes=True,
         host="127.0.0.1",
-        dashboard_address=None,
+        dashboard_address="127.0.0.1:0",
     ) as cluster, Client(cluster) as client:
         yield client
 
@@ -143,7 +153,8 @@ def dask_client(scheduler: str | None, workers: int | None):
 def _progress(total: int, enabled: bool):
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="case", desc="sweep", disable=not enabled, file=sys.stderr)
+    return tqdm(total=total, unit="case", desc="sweep", disable=not enabled or total == 0,
+                file=sys.stderr)
 
 
 def run_sweep(
@@ -188,7 +199,11 @@ def run_sweep(
     ]
 
     counts = {"ok": 0, "failed": 0, "timeout": 0}
-    with _progress(len(tasks), progress) as bar:
+    with contextlib.ExitStack() as stack:
+        # The cluster first: the bar's rate is that of the cases, not of starting workers.
+        if tasks and not serial and client is None:
+            client = stack.enter_context(dask_client(scheduler, workers))
+        bar = stack.enter_context(_progress(len(tasks), progress))
 
         def finished(case: Case, result: CaseResult) -> None:
             row = _store(out_dir, case, result)
@@ -200,10 +215,7 @@ def run_sweep(
             for task in tasks:
                 finished(by_id[task.case_id], run_case(task))
         elif tasks:
-            with contextlib.ExitStack() as stack:
-                if client is None:
-                    client = stack.enter_context(dask_client(scheduler, workers))
-                _run_on_dask(client, tasks, by_id, finished)
+            _run_on_dask(client, tasks, by_id, finished)
 
     rows = [row for row in (read_row(out_dir, case) for case in cases) if row is not None]
     summary.write(out_dir, rows, sweep.keys)

@@ -7,13 +7,15 @@ after another in the client (no Dask), or `cosim run --case` on the written case
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import threading
 import time
 
-import pyarrow.csv as pacsv
+import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
@@ -65,9 +67,26 @@ def direct_run(cosim, case_file, out_csv):
                           cwd=ROOT, capture_output=True, text=True)
 
 
+def assert_same_numbers(table, csv_path):
+    """The Parquet time series holds the CSV's numbers as float64, each with its unit; the
+    CSV is read here with numpy, a reader independent of the package's pyarrow one."""
+    with open(csv_path) as f:
+        names = f.readline().strip().split(",")
+        units = f.readline().lstrip("#").strip().split(",")
+    numbers = np.loadtxt(csv_path, delimiter=",", skiprows=2, ndmin=2)
+    assert table.column_names == names
+    assert numbers.shape == (table.num_rows, len(names))
+    for j, (name, unit) in enumerate(zip(names, units)):
+        field = table.schema.field(name)
+        assert field.type == pa.float64() and field.metadata == {b"unit": unit.encode()}, name
+        np.testing.assert_array_equal(table.column(name).to_numpy(), numbers[:, j], err_msg=name)
+
+
 def test_two_workers_give_exactly_the_serial_results(tmp_path, cosim, client):
+    # A key held at one value is a column of the summary but no axis of a figure.
     path = write_sweep(tmp_path, {"bearing.c": [1.5e-05, 2.5e-05],
-                                  "mechanism.crank_speed_0": [200.0, 250.0]})
+                                  "mechanism.crank_speed_0": [200.0, 250.0],
+                                  "bearing.model": ["dynamic"]})
     sweep = load(path)
     serial = run_sweep(sweep, tmp_path / "serial", serial=True, cosim=cosim, progress=False)
     dask = run_sweep(sweep, tmp_path / "dask", client=client, cosim=cosim, progress=False)
@@ -85,15 +104,15 @@ def test_two_workers_give_exactly_the_serial_results(tmp_path, cosim, client):
         out.parent.mkdir(exist_ok=True)
         done = direct_run(cosim, tmp_path / "dask" / "cases" / f"{case}.toml", out)
         assert done.returncode == 0, done.stderr
-        assert timeseries(tmp_path / "dask", case).equals(pacsv.read_csv(out))
+        assert_same_numbers(timeseries(tmp_path / "dask", case), out)
         last = json.loads(out.with_name(f"{case}.summary.json").read_text())["revolutions"][-1]
         assert {k: row[k] for k in last} == last
         assert row["min_h_min"] > 0
     figures = sorted(p.name for p in (tmp_path / "dask" / "figures").iterdir())
     assert figures == ["min_h_min__bearing_c__mechanism_crank_speed_0.png"]
     header = (tmp_path / "dask" / "summary.csv").read_text().splitlines()[0].split(",")
-    assert header[:6] == ["case", "bearing.c", "mechanism.crank_speed_0", "status", "message",
-                          "wall_s"]
+    assert header[:7] == ["case", "bearing.c", "mechanism.crank_speed_0", "bearing.model",
+                          "status", "message", "wall_s"]
     assert "min_h_min" in header and "max_p_max" in header
 
 
@@ -112,7 +131,8 @@ def test_a_case_with_a_bad_parameter_is_recorded_as_failed_and_the_others_finish
                          tmp_path / "by-hand.csv")
     assert by_hand.returncode != 0
     assert bad["message"] == by_hand.stderr.strip().splitlines()[-1]
-    assert "bearing.c" in bad["message"] and "-1e-05" in bad["message"].replace("-1e-5", "-1e-05")
+    named = re.search(r"bearing\.c = (\S+):", bad["message"])
+    assert named and float(named.group(1)) == -1e-05, bad["message"]
 
 
 def test_a_hanging_case_is_ended_by_the_timeout_with_its_whole_process_group(
@@ -127,16 +147,34 @@ echo "$(ps -o pgid= $$)" >> {groups}
 """)
     base = TINY_CASE.replace('model = "dynamic"', 'model = "finite"\nmesh = "paper"')
     path = write_sweep(tmp_path, {"run.revolutions": [0.05, 10000.0]}, base=base, timeout_s=8.0)
+    rows = tmp_path / "out" / "rows"
+    seen = {}
+
+    def watch():
+        # Results go to disk as they arrive: the quick case's row is there while the other
+        # case still runs.
+        deadline = time.monotonic() + 60
+        while not (rows / "case0000.json").exists() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        seen.update(quick=(rows / "case0000.json").exists(),
+                    hung=(rows / "case0001.json").exists())
+
+    watcher = threading.Thread(target=watch, daemon=True)
+    watcher.start()
     start = time.monotonic()
     outcome = run_sweep(load(path), tmp_path / "out", client=client, cosim=wrapper,
                         progress=False)
     elapsed = time.monotonic() - start
+    watcher.join(timeout=5)
+    assert seen == {"quick": True, "hung": False}
     assert (outcome.ok, outcome.timeout) == (1, 1)
     table = pq.read_table(tmp_path / "out" / "summary.parquet").to_pylist()
     hung = table[1]
     assert hung["status"] == "timeout" and "timeout of 8 s" in hung["message"]
-    assert 8.0 <= hung["wall_s"] < 12.0
-    assert elapsed < 30.0
+    # Not before the timeout, and well before the hours the case would take: the kill waits
+    # up to 5 s for the pipes to close, the rest is slack for a loaded machine.
+    assert 8.0 <= hung["wall_s"] < 20.0
+    assert elapsed < 60.0
     for pgid in {int(line) for line in groups.read_text().split()}:
         _wait_for(lambda: not live_members(pgid), f"process group {pgid} to end", 10.0)
 
@@ -233,11 +271,13 @@ def _wait_for(predicate, what, timeout_s=60.0):
 
 
 def test_a_sweep_through_a_scheduler_and_two_workers_started_by_hand(tmp_path, cosim):
-    dask = os.path.join(os.path.dirname(sys.executable), "dask")
+    # `python -m dask`, not the `dask` script: the script's #! line names the interpreter of the
+    # venv it was installed into, which is not this one in a copied venv.
+    dask = [sys.executable, "-m", "dask"]
     scheduler_file = tmp_path / "scheduler.json"
     quiet = dict(stdout=subprocess.DEVNULL, stderr=open(tmp_path / "dask.log", "w"))
     processes = [subprocess.Popen(
-        [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+        [*dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
          "--scheduler-file", str(scheduler_file)], **quiet)]
     try:
         _wait_for(scheduler_file.exists, "the scheduler file")
@@ -246,13 +286,14 @@ def test_a_sweep_through_a_scheduler_and_two_workers_started_by_hand(tmp_path, c
         assert address.startswith("tcp://127.0.0.1:")
         for name in ("w1", "w2"):
             processes.append(subprocess.Popen(
-                [dask, "worker", address, "--name", name, "--nworkers", "1", "--nthreads", "1",
+                [*dask, "worker", address, "--name", name, "--nworkers", "1", "--nthreads", "1",
                  "--host", "127.0.0.1", "--no-dashboard"], **quiet))
         from distributed import Client
 
         with Client(address) as client:
             client.wait_for_workers(2, timeout=60)
             workers = set(client.scheduler_info()["workers"])
+        assert all(w.startswith("tcp://127.0.0.1:") for w in workers), workers
 
         path = write_sweep(tmp_path, {"bearing.c": [1.5e-05, 2e-05, 2.5e-05, 3e-05]})
         done = subprocess.run(
