@@ -218,7 +218,7 @@ fn every_range_error_names_the_key_the_value_and_the_accepted_range() {
         (&["bearing.mu=nan"], &["bearing.mu = NaN", "finite"]),
         (
             &["bearing.n_theta=3"],
-            &["bearing.n_theta = 3", "at least 4"],
+            &["bearing.n_theta = 3", ">= 4"],
         ),
         (&["bearing.n_z=-2"], &["bearing.n_z = -2", ">= 4"]),
         (

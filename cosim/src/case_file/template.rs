@@ -8,7 +8,7 @@ pub fn paper_case_text(model: FilmModelName, length_to_diameter: f64) -> String 
     // Rounded to the nanometre so that the file reads 0.004, not 0.004000000000000001.
     let length_m = (0.020 * length_to_diameter * 1e9).round() / 1e9;
     let finite = if model == FilmModelName::Finite {
-        "mesh = \"paper\"          # adaptive | uniform | paper (the paper's: fixed in the bearing)\n\
+        "mesh = \"paper\"           # adaptive | uniform | paper (the paper's: fixed in the bearing)\n\
          n_theta = 30             # cells around (mesh = uniform | paper)\n\
          n_z = 30                 # cells along the axis (mesh = uniform | paper)\n"
     } else {
@@ -23,7 +23,7 @@ pub fn paper_case_text(model: FilmModelName, length_to_diameter: f64) -> String 
 # L/D = {length_to_diameter}.
 
 [bearing]
-model = "{model}"        # sommerfeld | gumbel | dynamic | finite
+model = {quoted_model:<16} # sommerfeld | gumbel | dynamic | finite
 D = 0.020                # journal diameter [m]
 L = {length_m:<20?} # bearing length [m]
 c = 20e-6                # radial clearance [m] (also the SliderCrank's clearance)
@@ -69,6 +69,6 @@ coupling = "linearized"  # linearized | zoh | monolithic
 # bearing_fmu = "fmu-build/JournalBearing.fmu"
 # crank_fmu = "fmu-build/SliderCrank.fmu"
 "#,
-        model = model.item(),
+        quoted_model = format!("\"{}\"", model.item()),
     )
 }
