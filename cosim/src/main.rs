@@ -8,7 +8,11 @@ use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand,
 use indicatif::{ProgressBar, ProgressStyle};
 
 use lubejoint_cosim::case_file::{self, FilmModelName};
-use lubejoint_cosim::master::{write_csv, Coupling, CsvColumns};
+use lubejoint_cosim::master::{
+    operating_points, operating_points_csv, operating_points_table, write_atomically, write_csv,
+    Coupling, CsvColumns, OperatingPointSetup,
+};
+use nalgebra::Vector2;
 use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
 
 #[derive(Parser)]
@@ -35,6 +39,11 @@ enum Command {
     Run(RunArgs),
     /// Write the paper's case as a commented starting case file.
     NewCase(NewCaseArgs),
+    /// Find where the journal settles under a steady load at each speed (Newton on the
+    /// JournalBearing FMU's force with its stiffness K) and print, and optionally write as CSV,
+    /// the film there: eps, attitude, h_min, p_max, losses, flows, K and C, the Sommerfeld
+    /// number S and K c/W, C c omega/W.
+    OperatingPoint(OperatingPointArgs),
     /// Reproduce the paper's study: every model at every L/D through the FMUs, the global
     /// errors (Tables 3-8), run times (Table 9) and figures, written to results/.
     Reproduce(ReproduceArgs),
@@ -151,6 +160,41 @@ struct NewCaseArgs {
     /// Overwrite FILE if it exists
     #[arg(long)]
     force: bool,
+}
+
+#[derive(Args)]
+struct OperatingPointArgs {
+    /// The case file: its [bearing] table is used (docs/cases.md); without it the paper's
+    /// bearing (L/D 0.5, Dynamic model)
+    #[arg(long)]
+    case: Option<PathBuf>,
+    /// Override one case-file key, TABLE.KEY=VALUE (as for `cosim run`); repeat for more
+    #[arg(long = "set", value_name = "TABLE.KEY=VALUE")]
+    set: Vec<String>,
+    /// The steady load on the journal, FX,FY [N] (e.g. --load=0,-500)
+    #[arg(long, value_name = "FX,FY", allow_hyphen_values = true, value_parser = parse_load)]
+    load: (f64, f64),
+    /// Journal speeds relative to the bearing [rad/s], comma-separated; negative: clockwise
+    #[arg(long, value_name = "S1[,S2...]", value_delimiter = ',', required = true, allow_hyphen_values = true)]
+    speed: Vec<f64>,
+    /// CSV file to write, one row per speed (the columns are in docs/cases.md)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// The bearing FMU (overrides the case's run.bearing_fmu)
+    #[arg(long)]
+    bearing_fmu: Option<PathBuf>,
+}
+
+fn parse_load(text: &str) -> Result<(f64, f64), String> {
+    let (x, y) = text
+        .split_once(',')
+        .ok_or_else(|| format!("load '{text}' is not of the form FX,FY, e.g. 0,-500"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("load '{text}': '{s}' is not a number"))
+    };
+    Ok((parse(x)?, parse(y)?))
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -376,11 +420,7 @@ impl RunArgs {
         if matches.value_source("ld") == Some(ValueSource::CommandLine) {
             positive("ld", self.ld)?;
         }
-        let text = match &self.case {
-            Some(path) => std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read the case file {}: {e}", path.display()))?,
-            None => case_file::paper_case_text(FilmModelName::Dynamic, 0.5),
-        };
+        let text = case_text(self.case.as_deref())?;
         let (mut overrides, ld) = self.flag_overrides(matches);
         let error = |e: case_file::CaseError| e.to_string();
         if let Some(ld) = ld {
@@ -391,6 +431,39 @@ impl RunArgs {
         let (_, case) = case_file::parse(&text, &overrides).map_err(error)?;
         Ok(case)
     }
+}
+
+/// The text of the case file at `path`, or of the paper's case.
+fn case_text(path: Option<&Path>) -> Result<String, String> {
+    match path {
+        Some(path) => std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read the case file {}: {e}", path.display())),
+        None => Ok(case_file::paper_case_text(FilmModelName::Dynamic, 0.5)),
+    }
+}
+
+fn operating_point(args: &OperatingPointArgs) -> Result<(), String> {
+    let text = case_text(args.case.as_deref())?;
+    let mut overrides = args.set.clone();
+    if let Some(path) = &args.bearing_fmu {
+        overrides.push(format!("run.bearing_fmu={:?}", path.display().to_string()));
+    }
+    let (_, case) = case_file::parse(&text, &overrides).map_err(|e| e.to_string())?;
+    let setup = OperatingPointSetup {
+        bearing_fmu: case.bearing_fmu.clone(),
+        bearing_parameters: case
+            .cosimulation_setup(Coupling::linearized_default())
+            .bearing_parameters,
+    };
+    let load_n = Vector2::new(args.load.0, args.load.1);
+    let points = operating_points(&setup, load_n, &args.speed).map_err(|e| e.to_string())?;
+    print!("{}", operating_points_table(&points));
+    if let Some(out) = &args.out {
+        write_atomically(out, &operating_points_csv(&points))
+            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        eprintln!("{} operating points written to {}", points.len(), out.display());
+    }
+    Ok(())
 }
 
 fn new_case(args: &NewCaseArgs) -> Result<(), String> {
@@ -565,6 +638,7 @@ fn main() -> ExitCode {
                 .expect("the run subcommand"),
         ),
         Command::NewCase(args) => new_case(args),
+        Command::OperatingPoint(args) => operating_point(args),
         Command::Reproduce(args) => reproduce(args),
         Command::Bench(args) => bench(args),
     };

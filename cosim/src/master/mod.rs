@@ -3,6 +3,7 @@
 
 mod coupling;
 mod engineering;
+mod operating_point;
 mod output;
 mod sampling;
 mod slave;
@@ -13,7 +14,11 @@ use nalgebra::Vector2;
 
 pub use coupling::{Coupling, CouplingStats};
 pub use engineering::EngineeringOutputs;
-pub use output::{attitude_rad, csv_header, write_csv, CsvColumns};
+pub use operating_point::{
+    operating_points, operating_points_csv, operating_points_table, OperatingPoint,
+    OperatingPointError, OperatingPointSetup, EPS_MAX,
+};
+pub use output::{attitude_rad, csv_header, write_atomically, write_csv, CsvColumns};
 pub use sampling::CrankAngleSampler;
 pub use slave::{Slave, StepOutcome};
 

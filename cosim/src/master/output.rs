@@ -6,7 +6,7 @@
 //! bare names and numeric columns.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::{CommunicationPoint, MasterError};
 
@@ -120,9 +120,7 @@ pub fn write_csv(
         path: path.to_path_buf(),
         source,
     };
-    let mut tmp_name = path.as_os_str().to_owned();
-    tmp_name.push(".partial");
-    let tmp = std::path::PathBuf::from(tmp_name);
+    let tmp = partial_path(path);
     let present = present_columns(samples, columns);
     let result = (|| -> std::io::Result<()> {
         let mut file = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
@@ -145,4 +143,23 @@ pub fn write_csv(
             Err(fail(e))
         }
     }
+}
+
+/// Where a file is written before it is renamed to `path`: beside it, so that the rename stays
+/// on one file system.
+fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".partial");
+    PathBuf::from(name)
+}
+
+/// Writes `text` to `path` through a temporary file renamed into place, so that a failure
+/// never leaves a partial file under the final name.
+pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let tmp = partial_path(path);
+    let written = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::master::CommunicationPoint;
+use crate::master::{write_atomically, CommunicationPoint};
 
 /// One revolution's summary. SI units; angles in degrees.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -122,14 +122,7 @@ impl CycleSummary {
     /// failure never leaves a partial summary.
     pub fn write_json(&self, path: &Path) -> std::io::Result<()> {
         let json = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
-        let mut tmp_name = path.as_os_str().to_owned();
-        tmp_name.push(".partial");
-        let tmp = std::path::PathBuf::from(tmp_name);
-        let written = std::fs::write(&tmp, json + "\n").and_then(|()| std::fs::rename(&tmp, path));
-        if written.is_err() {
-            let _ = std::fs::remove_file(&tmp);
-        }
-        written
+        write_atomically(path, &(json + "\n"))
     }
 
     /// The summary as a plain-text table in engineering units (µm, MPa, W, mm³/s).
