@@ -10,10 +10,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use lubejoint_cosim::case_file::{self, FilmModelName};
 use lubejoint_cosim::master::{
     operating_points, operating_points_csv, operating_points_table, write_atomically, write_csv,
-    Coupling, CsvColumns, OperatingPointSetup,
+    Coupling, CsvColumns,
 };
-use nalgebra::Vector2;
 use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
+use nalgebra::Vector2;
 
 #[derive(Parser)]
 #[command(
@@ -175,7 +175,13 @@ struct OperatingPointArgs {
     #[arg(long, value_name = "FX,FY", allow_hyphen_values = true, value_parser = parse_load)]
     load: (f64, f64),
     /// Journal speeds relative to the bearing [rad/s], comma-separated; negative: clockwise
-    #[arg(long, value_name = "S1[,S2...]", value_delimiter = ',', required = true, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "S1[,S2...]",
+        value_delimiter = ',',
+        required = true,
+        allow_hyphen_values = true
+    )]
     speed: Vec<f64>,
     /// CSV file to write, one row per speed (the columns are in docs/cases.md)
     #[arg(long)]
@@ -449,19 +455,18 @@ fn operating_point(args: &OperatingPointArgs) -> Result<(), String> {
         overrides.push(format!("run.bearing_fmu={:?}", path.display().to_string()));
     }
     let (_, case) = case_file::parse(&text, &overrides).map_err(|e| e.to_string())?;
-    let setup = OperatingPointSetup {
-        bearing_fmu: case.bearing_fmu.clone(),
-        bearing_parameters: case
-            .cosimulation_setup(Coupling::linearized_default())
-            .bearing_parameters,
-    };
+    let setup = study::operating_point_setup(&case);
     let load_n = Vector2::new(args.load.0, args.load.1);
     let points = operating_points(&setup, load_n, &args.speed).map_err(|e| e.to_string())?;
     print!("{}", operating_points_table(&points));
     if let Some(out) = &args.out {
         write_atomically(out, &operating_points_csv(&points))
             .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
-        eprintln!("{} operating points written to {}", points.len(), out.display());
+        eprintln!(
+            "{} operating points written to {}",
+            points.len(),
+            out.display()
+        );
     }
     Ok(())
 }

@@ -216,10 +216,7 @@ fn every_range_error_names_the_key_the_value_and_the_accepted_range() {
         (&["bearing.L=-0.01"], &["bearing.L = -0.01", "> 0"]),
         (&["bearing.c=0.02"], &["bearing.c = 0.02", "radius", "0.01"]),
         (&["bearing.mu=nan"], &["bearing.mu = NaN", "finite"]),
-        (
-            &["bearing.n_theta=3"],
-            &["bearing.n_theta = 3", ">= 4"],
-        ),
+        (&["bearing.n_theta=3"], &["bearing.n_theta = 3", ">= 4"]),
         (&["bearing.n_z=-2"], &["bearing.n_z = -2", ">= 4"]),
         (
             &["bearing.accuracy=0.5"],

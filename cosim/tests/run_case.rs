@@ -1,41 +1,20 @@
 //! `cosim run --case` end to end through the real FMUs: the time series' columns and units,
 //! the cycle summary recomputed from the time series it summarises, a reversed crank against
 //! the mirror image of the forward run, and a bad value refused before anything runs.
-//! Needs fmu-build/*.fmu (`cargo xtask fmu`); skipped without them unless
-//! LUBEJOINT_REQUIRE_FMU is set.
+//! Needs fmu-build/*.fmu packaged from the current source (`cargo xtask fmu`).
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::Path;
 use std::process::{Command, Output};
+
+use support::{fmu, root, scratch};
 
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn fmus() -> Option<[PathBuf; 2]> {
-    let bearing = root().join("fmu-build/JournalBearing.fmu");
-    let crank = root().join("fmu-build/SliderCrank.fmu");
-    if bearing.is_file() && crank.is_file() {
-        return Some([bearing, crank]);
-    }
-    if std::env::var_os("LUBEJOINT_REQUIRE_FMU").is_some() {
-        panic!("fmu-build/*.fmu missing: run `cargo xtask fmu`");
-    }
-    eprintln!("SKIPPED: fmu-build/*.fmu missing (`cargo xtask fmu`)");
-    None
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// `cosim run --case CASE --out OUT` with the packaged FMUs and `sets` as --set overrides.
 fn cosim_run(case: &Path, out: &Path, sets: &[&str]) -> Output {
-    let [bearing, crank] = fmus().expect("checked by the caller");
+    let (bearing, crank) = (fmu("JournalBearing"), fmu("SliderCrank"));
     let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
     command
         .arg("run")
@@ -101,9 +80,6 @@ fn summary(out: &Path) -> Value {
 
 #[test]
 fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
-    if fmus().is_none() {
-        return;
-    }
     let dir = scratch("run_case_summary");
     let out = dir.join("run.csv");
     let case = root().join("examples/cases/paper_dynamic_ld0.5.toml");
@@ -204,9 +180,6 @@ fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
 
 #[test]
 fn a_reversed_crank_runs_the_mirror_image_of_the_forward_one() {
-    if fmus().is_none() {
-        return;
-    }
     // With gravity along the slider's axis X, turning the crank the other way mirrors the
     // whole system in X: e_y, v_y and F_y change sign, e_x, F_x, h_min and the losses do not.
     let dir = scratch("run_case_mirror");
@@ -255,9 +228,6 @@ fn a_reversed_crank_runs_the_mirror_image_of_the_forward_one() {
 
 #[test]
 fn a_bad_value_is_refused_before_anything_runs_and_leaves_no_files() {
-    if fmus().is_none() {
-        return;
-    }
     let dir = scratch("run_case_refused");
     let out = dir.join("run.csv");
     let case = root().join("examples/cases/paper_dynamic_ld0.5.toml");

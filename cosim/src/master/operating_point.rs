@@ -347,12 +347,9 @@ fn finish(
         .read(&mut bearing.slave, film.stiffness, film.damping)?;
     let radius_m = 0.5 * g.diameter_m;
     let n_rev_s = speed_rad_s.abs() / TAU;
-    let sommerfeld = (radius_m / g.clearance_m).powi(2)
-        * g.viscosity_pa_s
-        * n_rev_s
-        * g.length_m
-        * g.diameter_m
-        / w;
+    let sommerfeld =
+        (radius_m / g.clearance_m).powi(2) * g.viscosity_pa_s * n_rev_s * g.length_m * g.diameter_m
+            / w;
     let attitude_rad = (load_n.x * e.y - load_n.y * e.x).atan2(load_n.dot(&e));
     Ok(OperatingPoint {
         speed_rad_s,
@@ -418,9 +415,8 @@ pub fn operating_points_csv(points: &[OperatingPoint]) -> String {
         .iter()
         .filter(|(_, _, value)| points.iter().all(|p| !value(p).is_nan()))
         .collect();
-    let join = |f: &dyn Fn(&Column) -> String| {
-        present.iter().map(|c| f(c)).collect::<Vec<_>>().join(",")
-    };
+    let join =
+        |f: &dyn Fn(&Column) -> String| present.iter().map(|c| f(c)).collect::<Vec<_>>().join(",");
     let mut text = join(&|(name, _, _)| name.to_string()) + "\n";
     text += &format!("# {}\n", join(&|(_, unit, _)| unit.to_string()));
     for p in points {

@@ -18,6 +18,16 @@ use std::time::Instant;
 
 use crate::master::{self, MasterError};
 
+/// The bearing of `case` for [`master::operating_points`]: its FMU and the parameters a run sets.
+pub fn operating_point_setup(case: &Case) -> master::OperatingPointSetup {
+    master::OperatingPointSetup {
+        bearing_fmu: case.bearing_fmu.clone(),
+        bearing_parameters: case
+            .cosimulation_setup(master::Coupling::linearized_default())
+            .bearing_parameters,
+    }
+}
+
 /// Runs one case through the FMUs or monolithically; `progress` gets the simulated time [s].
 pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult, MasterError> {
     let start = Instant::now();
