@@ -422,7 +422,8 @@ impl RunArgs {
         (overrides, given("ld").then_some(self.ld))
     }
 
-    fn case(&self, matches: &ArgMatches) -> Result<Case, String> {
+    /// The case, with the run.step the file or the flags give (None: not given).
+    fn case(&self, matches: &ArgMatches) -> Result<(Case, Option<f64>), String> {
         if matches.value_source("ld") == Some(ValueSource::CommandLine) {
             positive("ld", self.ld)?;
         }
@@ -434,8 +435,8 @@ impl RunArgs {
             let diameter_m = file.bearing.diameter_m.unwrap_or(0.020);
             overrides.push(format!("bearing.L={:?}", ld * diameter_m));
         }
-        let (_, case) = case_file::parse(&text, &overrides).map_err(error)?;
-        Ok(case)
+        let (file, case) = case_file::parse(&text, &overrides).map_err(error)?;
+        Ok((case, file.run.step_s))
     }
 }
 
@@ -508,7 +509,15 @@ fn progress_bar(end_s: f64) -> ProgressBar {
 }
 
 fn run(args: &RunArgs, matches: &ArgMatches) -> Result<(), String> {
-    let case = args.case(matches)?;
+    let (mut case, given_step_s) = args.case(matches)?;
+    if let Some(limit) = study::zoh_stability::settle_zoh_step(&mut case, given_step_s)? {
+        if let CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s }) = case.coupling {
+            eprintln!(
+                "zoh: stability limit {:.3e} s (eps = {:.4} at t = {:.6} s); step {step_s:.3e} s",
+                limit.step_limit_s, limit.eps, limit.t_s
+            );
+        }
+    }
     let end_s = case.end_time_s();
     let bar = progress_bar(end_s);
     let mut progress = |t: f64| bar.set_position((1000.0 * t / end_s) as u64);

@@ -68,7 +68,10 @@ struct Wiring {
     crank_out: Vec<u32>,
     bearing_in: Vec<u32>,
     bearing_force: Vec<u32>,
+    /// F, eps and h_min: what every coupling reads.
     bearing_out: Vec<u32>,
+    /// K and C: what the linearised coupling reads, and the zero-order hold only to record.
+    bearing_coefficients: Vec<u32>,
     bearing_omega: u32,
     crank_force: Vec<u32>,
     crank_linear: Option<Vec<u32>>,
@@ -79,12 +82,7 @@ struct Wiring {
 impl Wiring {
     fn new(bearing: &Slave, crank: &Slave, linearized: bool) -> Result<Self, MasterError> {
         let crank_out: Vec<&str> = KINEMATICS.iter().chain(&CRANK_EXTRA).copied().collect();
-        let bearing_out: Vec<&str> = FORCE
-            .iter()
-            .chain(&COEFFICIENTS)
-            .chain(&BEARING_EXTRA)
-            .copied()
-            .collect();
+        let bearing_out: Vec<&str> = FORCE.iter().chain(&BEARING_EXTRA).copied().collect();
         let crank_linear = if linearized {
             let names: Vec<&str> = COEFFICIENTS.iter().chain(&REFERENCES).copied().collect();
             Some(crank.real_refs(&names)?)
@@ -102,6 +100,7 @@ impl Wiring {
             bearing_in: bearing.real_refs(&KINEMATICS)?,
             bearing_force: bearing.real_refs(&FORCE)?,
             bearing_out: bearing.real_refs(&bearing_out)?,
+            bearing_coefficients: bearing.real_refs(&COEFFICIENTS)?,
             bearing_omega: bearing.real_refs(&["omega"])?[0],
             crank_force: crank.real_refs(&FORCE)?,
             crank_linear,
@@ -121,7 +120,7 @@ struct CrankOutputs {
     q_dot: f64,
 }
 
-/// The bearing's outputs for given inputs.
+/// The bearing's outputs for given inputs (K and C zero when not read).
 #[derive(Debug, Clone, Copy)]
 struct BearingOutputs {
     force: Vector2<f64>,
@@ -173,6 +172,9 @@ pub(super) struct Coupler<'a> {
     /// failures of the bearing.
     clearance_m: f64,
     last_force_increment: Vector2<f64>,
+    /// Whether the zero-order hold reads K and C for the recorded points (the FMU evaluates
+    /// them on demand, at a cost the held force does not need).
+    pub record_coefficients: bool,
     pub stats: CouplingStats,
     /// Fault injection for the tests: given (t, h) of a trial step, whether the bearing's
     /// outputs at its end fail.
@@ -203,6 +205,7 @@ impl<'a> Coupler<'a> {
             wiring,
             clearance_m: clearance_m[0],
             last_force_increment: Vector2::zeros(),
+            record_coefficients: true,
             stats: CouplingStats {
                 smallest_step_s: f64::INFINITY,
                 ..Default::default()
@@ -228,29 +231,39 @@ impl<'a> Coupler<'a> {
         })
     }
 
-    /// Hands the kinematics to the bearing and reads its outputs (direct feed-through).
-    fn bearing_outputs(&mut self, kin: &CrankOutputs) -> Result<BearingOutputs, MasterError> {
+    /// Hands the kinematics to the bearing and reads its outputs (direct feed-through); K and
+    /// C only `with_coefficients`.
+    fn bearing_outputs(
+        &mut self,
+        kin: &CrankOutputs,
+        with_coefficients: bool,
+    ) -> Result<BearingOutputs, MasterError> {
         let inputs = [kin.e.x, kin.e.y, kin.v.x, kin.v.y, kin.omega];
         self.bearing.set_reals(&self.wiring.bearing_in, &inputs)?;
         #[cfg(test)]
         {
             self.bearing_inputs = inputs;
         }
-        let mut y = [0.0; 12];
+        let mut y = [0.0; 4];
         self.bearing.get_reals(&self.wiring.bearing_out, &mut y)?;
+        let mut k_c = [0.0; 8];
+        if with_coefficients {
+            self.bearing
+                .get_reals(&self.wiring.bearing_coefficients, &mut k_c)?;
+        }
         self.stats.force_evaluations += 1;
-        if y.iter().any(|v| !v.is_finite()) {
+        if y.iter().chain(&k_c).any(|v| !v.is_finite()) {
             return Err(MasterError::Protocol(format!(
-                "{} returned a non-finite output {y:?}",
+                "{} returned a non-finite output (F, eps, h_min {y:?}, K, C {k_c:?})",
                 self.bearing.path().display()
             )));
         }
         Ok(BearingOutputs {
             force: Vector2::new(y[0], y[1]),
-            stiffness: Matrix2::new(y[2], y[3], y[4], y[5]),
-            damping: Matrix2::new(y[6], y[7], y[8], y[9]),
-            eps: y[10],
-            h_min: y[11],
+            stiffness: Matrix2::new(k_c[0], k_c[1], k_c[2], k_c[3]),
+            damping: Matrix2::new(k_c[4], k_c[5], k_c[6], k_c[7]),
+            eps: y[2],
+            h_min: y[3],
         })
     }
 
@@ -296,8 +309,9 @@ impl<'a> Coupler<'a> {
         record: &mut dyn FnMut(CommunicationPoint),
     ) -> Result<(), MasterError> {
         let mut t = 0.0;
+        let with_coefficients = self.record_coefficients;
         let mut kin = self.crank_outputs()?;
-        let mut film = self.bearing_outputs(&kin)?;
+        let mut film = self.bearing_outputs(&kin, with_coefficients)?;
         record(self.point(t, &kin, &film)?);
         let steps = (end_s / step_s).ceil() as usize;
         for n in 0..steps {
@@ -319,7 +333,7 @@ impl<'a> Coupler<'a> {
             if kin.e.norm() >= self.clearance_m {
                 return Err(self.collapse(t, &kin, ZOH_ADVICE));
             }
-            let next_film = self.bearing_outputs(&kin)?;
+            let next_film = self.bearing_outputs(&kin, with_coefficients)?;
             self.note_step(h, &film, &next_film);
             film = next_film;
             record(self.point(t, &kin, &film)?);
@@ -356,7 +370,7 @@ impl<'a> Coupler<'a> {
         let mut t = 0.0;
         let mut h = initial_step_s.min(max_step_s);
         let mut kin = self.crank_outputs()?;
-        let mut film = self.bearing_outputs(&kin)?;
+        let mut film = self.bearing_outputs(&kin, true)?;
         record(self.point(t, &kin, &film)?);
         while t < end_s && !reached(kin.q, end_q_rad) {
             h = h.min(end_s - t);
@@ -469,7 +483,7 @@ impl<'a> Coupler<'a> {
         #[cfg(not(test))]
         let next_kin_for_bearing = next_kin;
         // Whatever the bearing answers here concerns a trial that can be undone.
-        Ok(match self.bearing_outputs(&next_kin_for_bearing) {
+        Ok(match self.bearing_outputs(&next_kin_for_bearing, true) {
             Ok(next_film) => Trial::Completed(next_kin, next_film),
             Err(failure) => Trial::Failed(failure),
         })

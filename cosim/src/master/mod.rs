@@ -111,6 +111,9 @@ pub struct CoSimulationSetup {
     /// on time alone. Its sign also sets the direction of the crank-angle sampling.
     pub end_crank_angle_rad: f64,
     pub points_per_revolution: usize,
+    /// Record K and C at the samples even when the coupling does not need them (the
+    /// zero-order hold); the linearised coupling reads them anyway.
+    pub record_coefficients: bool,
 }
 
 /// Result of a coupled run: samples at uniform crank angle plus statistics.
@@ -174,6 +177,7 @@ pub fn run(
     };
     let stats = {
         let mut coupler = coupling::Coupler::new(&mut bearing, &mut crank, &setup.coupling)?;
+        coupler.record_coefficients = setup.record_coefficients;
         match setup.coupling {
             Coupling::ZeroOrderHold { step_s } => {
                 check_step("step", step_s)?;

@@ -232,6 +232,7 @@ impl Case {
             end_time_s,
             end_crank_angle_rad: self.end_crank_angle_rad(),
             points_per_revolution: self.points_per_revolution,
+            record_coefficients: self.output_stiffness || self.output_damping,
         }
     }
 }

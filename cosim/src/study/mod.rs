@@ -9,6 +9,7 @@ pub mod plots;
 pub mod pressure_map;
 mod reproduce;
 pub mod summary;
+pub mod zoh_stability;
 
 pub use reproduce::{reproduce, StudyOptions};
 
