@@ -283,9 +283,10 @@ struct RunArgs {
     /// How the bearing and the mechanism are coupled
     #[arg(long, value_enum, default_value = "linearized")]
     coupling: CouplingArg,
-    /// Communication step of --coupling zoh [s]
-    #[arg(long, default_value_t = 1e-7)]
-    step: f64,
+    /// Communication step of --coupling zoh [s]; without it, half the case's stability limit
+    /// (refused above the limit: docs/cases.md)
+    #[arg(long)]
+    step: Option<f64>,
     /// Relative tolerance on the force predicted over a communication step (--coupling linearized)
     #[arg(long, default_value_t = 1e-3)]
     coupling_rtol: f64,
@@ -386,7 +387,11 @@ impl RunArgs {
                 format!("{:?}", self.revolutions),
             ),
             ("coupling", "run.coupling", item(&self.coupling)),
-            ("step", "run.step", format!("{:?}", self.step)),
+            (
+                "step",
+                "run.step",
+                format!("{:?}", self.step.unwrap_or_default()),
+            ),
             (
                 "coupling_rtol",
                 "run.rtol",

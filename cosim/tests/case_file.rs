@@ -203,6 +203,20 @@ fn type_and_syntax_errors_name_the_key() {
         &["bearing.model", "fluid", "finite"],
     );
     assert_mentions(&error(&["bearing.n_theta=3.5"]), &["bearing.n_theta"]);
+    assert_mentions(
+        &error(&["mechanism.gravity_direction=up"]),
+        &[
+            "mechanism.gravity_direction",
+            "up",
+            "along_x",
+            "minus_y",
+            "off",
+        ],
+    );
+    assert_mentions(
+        &error(&["run.outputs=[\"K\", \"X\"]"]),
+        &["run.outputs", "X", "K", "C"],
+    );
     let syntax = parse("[bearing\nD = 0.02", &[]).unwrap_err();
     assert!(matches!(syntax, CaseError::Syntax(_)), "{syntax}");
     assert!(!syntax.to_string().contains('\n'));
@@ -251,6 +265,38 @@ fn every_range_error_names_the_key_the_value_and_the_accepted_range() {
             &["mechanism.rod_length = 0.01"],
         ),
         (&["mechanism.crank_mass=-1"], &["mechanism.crank_mass = -1"]),
+        (
+            &["mechanism.rod_com=0.5"],
+            &["mechanism.rod_com = 0.5", "0 <= a <= l"],
+        ),
+        (
+            &["mechanism.crank_inertia=0"],
+            &["mechanism.crank_inertia = 0", "> 0"],
+        ),
+        (
+            &["mechanism.rod_inertia=-1"],
+            &["mechanism.rod_inertia = -1", "> 0"],
+        ),
+        (
+            &["mechanism.rod_mass=0"],
+            &["mechanism.rod_mass = 0", "> 0"],
+        ),
+        (
+            &["mechanism.slider_mass=-2"],
+            &["mechanism.slider_mass = -2", "> 0"],
+        ),
+        (&["mechanism.g=-9.81"], &["mechanism.g = -9.81", ">= 0"]),
+        (&["bearing.D=inf"], &["bearing.D = inf", "finite"]),
+        (
+            &["bearing.groove_angle=nan"],
+            &["bearing.groove_angle = NaN", "finite"],
+        ),
+        (&["run.end_time=-1"], &["run.end_time = -1", "> 0"]),
+        (&["run.max_step=0"], &["run.max_step = 0", "> 0"]),
+        (
+            &["run.coupling=zoh", "run.step=-1"],
+            &["run.step = -1", "> 0"],
+        ),
         (
             &["mechanism.crank_speed_0=0"],
             &["mechanism.crank_speed_0 = 0", "nonzero"],

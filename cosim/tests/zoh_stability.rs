@@ -17,7 +17,10 @@ use support::{fmu, root, scratch};
 
 fn paper(ld: f64, sets: &[&str]) -> Case {
     let mut overrides: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    for (key, id) in [("bearing_fmu", "JournalBearing"), ("crank_fmu", "SliderCrank")] {
+    for (key, id) in [
+        ("bearing_fmu", "JournalBearing"),
+        ("crank_fmu", "SliderCrank"),
+    ] {
         overrides.push(format!("run.{key}={:?}", fmu(id).display().to_string()));
     }
     case_file::parse(&paper_case_text(FilmModelName::Dynamic, ld), &overrides)
@@ -138,8 +141,16 @@ fn cosim_run_refuses_a_step_above_the_limit_before_it_runs() {
         .unwrap();
     assert!(!run.status.success());
     let stderr = String::from_utf8_lossy(&run.stderr);
-    for part in ["run.step = 1e-6 s", "stability limit", "explicit Euler", "linearized"] {
-        assert!(stderr.contains(part), "{stderr:?} does not mention {part:?}");
+    for part in [
+        "run.step = 1e-6 s",
+        "stability limit",
+        "explicit Euler",
+        "linearized",
+    ] {
+        assert!(
+            stderr.contains(part),
+            "{stderr:?} does not mention {part:?}"
+        );
     }
     assert!(!out.exists());
     assert!(!out.with_extension("summary.json").exists());
