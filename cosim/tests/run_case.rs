@@ -131,6 +131,7 @@ fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
     let q = series.column("q");
     let h_min = series.column("h_min");
     let p_max = series.column("p_max");
+    let p_max_angle = series.column("p_max_angle");
     let power = series.column("power_loss");
     let side = series.column("side_flow");
     let supply = series.column("supply_flow");
@@ -156,8 +157,16 @@ fn a_case_file_runs_and_its_summary_is_that_of_its_time_series() {
         close(get("min_h_min"), h_min[thinnest], "min_h_min");
         let angle = q[thinnest].rem_euclid(std::f64::consts::TAU).to_degrees();
         close(get("min_h_min_crank_angle"), angle, "min_h_min_crank_angle");
-        let peak = range.clone().map(|i| p_max[i]).fold(f64::MIN, f64::max);
-        close(get("max_p_max"), peak, "max_p_max");
+        let peak = range
+            .clone()
+            .max_by(|&a, &b| p_max[a].total_cmp(&p_max[b]))
+            .unwrap();
+        close(get("max_p_max"), p_max[peak], "max_p_max");
+        close(
+            get("max_p_max_angle"),
+            p_max_angle[peak].to_degrees(),
+            "max_p_max_angle",
+        );
         let mean = |y: &[f64]| {
             let integral: f64 = range
                 .clone()
@@ -267,5 +276,79 @@ fn new_case_writes_the_papers_case_and_refuses_to_overwrite() {
     assert_eq!(
         std::fs::read_to_string(&file).unwrap(),
         std::fs::read_to_string(root().join("examples/cases/paper_finite_ld0.2.toml")).unwrap()
+    );
+}
+
+#[test]
+fn plots_writes_the_figures_and_the_pressure_map_is_the_films_field() {
+    let dir = scratch("run_case_plots");
+    let out = dir.join("run.csv");
+    let case = root().join("examples/cases/paper_finite_ld0.5.toml");
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+    command
+        .arg("run")
+        .arg("--case")
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .arg("--plots")
+        .arg("--bearing-fmu")
+        .arg(fmu("JournalBearing"))
+        .arg("--crank-fmu")
+        .arg(fmu("SliderCrank"))
+        .args(["--set", "run.revolutions=1"]);
+    let run = command.output().unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for name in [
+        "h_min",
+        "p_max",
+        "power_loss",
+        "pressure_at_max_p_max",
+        "pressure_at_min_h_min",
+    ] {
+        let path = dir.join(format!("run_{name}.png"));
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+            "{name} is not a PNG"
+        );
+    }
+
+    // The map is drawn from the finite-volume field at the sample of the largest p_max; for a
+    // Finite case on the same mesh its peak is the FMU's own p_max there, reached by another
+    // path (the library's solver in this process, not the FMU's).
+    let overrides = vec![
+        "run.revolutions=1".to_string(),
+        format!(
+            "run.bearing_fmu={:?}",
+            fmu("JournalBearing").display().to_string()
+        ),
+        format!(
+            "run.crank_fmu={:?}",
+            fmu("SliderCrank").display().to_string()
+        ),
+    ];
+    let case = lubejoint_cosim::case_file::load(&case, &overrides)
+        .unwrap()
+        .1;
+    let result = lubejoint_cosim::study::run_case(&case, &mut |_| {}).unwrap();
+    let peak = result
+        .samples
+        .iter()
+        .max_by(|a, b| a.film.p_max_pa.total_cmp(&b.film.p_max_pa))
+        .unwrap();
+    let field = lubejoint_cosim::study::pressure_map::pressure_field_at(&case, peak).unwrap();
+    let field_peak = field.pressure_pa.iter().fold(0.0f64, |m, p| m.max(*p));
+    println!("p_max {} field peak {field_peak}", peak.film.p_max_pa);
+    // The sample is interpolated between communication points (p_max linearly, the state
+    // too), so the two agree to the interpolation error, not to rounding.
+    assert!(
+        (field_peak / peak.film.p_max_pa - 1.0).abs() < 0.02,
+        "field peak {field_peak} vs p_max {}",
+        peak.film.p_max_pa
     );
 }

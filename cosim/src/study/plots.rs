@@ -63,6 +63,10 @@ const REFERENCE: CurveStyle = CurveStyle {
     dash: None,
 };
 
+/// Axis titles and tick labels, large enough to read in a report at half size.
+pub(super) const AXIS_DESC_FONT: (&str, u32) = ("sans-serif", 18);
+pub(super) const TICK_LABEL_FONT: (&str, u32) = ("sans-serif", 15);
+
 /// Width of the legend panel beside the plot [px].
 const LEGEND_WIDTH: u32 = 230;
 
@@ -151,6 +155,8 @@ fn line_chart(
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .axis_desc_style(AXIS_DESC_FONT)
+        .label_style(TICK_LABEL_FONT)
         .draw()
         .map_err(err)?;
     for one in &series {

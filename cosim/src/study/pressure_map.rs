@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::plots::{engineering_figures, ensure_font, Curve};
+use super::plots::{engineering_figures, ensure_font, Curve, AXIS_DESC_FONT, TICK_LABEL_FONT};
 use super::summary::summarize;
 use super::{Case, ModelChoice};
 use crate::master::CommunicationPoint;
@@ -93,6 +93,8 @@ pub fn pressure_map(
         .disable_mesh()
         .x_desc("θ [deg] from +X, counter-clockwise")
         .y_desc("z [mm]")
+        .axis_desc_style(AXIS_DESC_FONT)
+        .label_style(TICK_LABEL_FONT)
         .draw()
         .map_err(|e| err(&e))?;
     let theta_deg: Vec<f64> = field.theta_rad.iter().map(|t| t.to_degrees()).collect();
@@ -119,7 +121,7 @@ pub fn pressure_map(
         .margin_top(40)
         .margin_bottom(57)
         .margin_right(10)
-        .y_label_area_size(60)
+        .y_label_area_size(75)
         .build_cartesian_2d(0.0..1.0, 0.0..scale)
         .map_err(|e| err(&e))?;
     bar_chart
@@ -127,6 +129,8 @@ pub fn pressure_map(
         .disable_mesh()
         .disable_x_axis()
         .y_desc("p [MPa]")
+        .axis_desc_style(AXIS_DESC_FONT)
+        .label_style(TICK_LABEL_FONT)
         .draw()
         .map_err(|e| err(&e))?;
     let steps = 100;
