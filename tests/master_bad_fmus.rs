@@ -242,6 +242,7 @@ fn the_master_run_stops_at_a_bad_fmu_with_the_load_error() {
         end_time_s: 1e-3,
         end_crank_angle_rad: 1.0,
         points_per_revolution: 360,
+        record_coefficients: false,
     };
     match run(&setup, &mut |_| {}) {
         Err(MasterError::FmuLoad { path: p, reason }) => {
