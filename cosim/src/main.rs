@@ -12,7 +12,7 @@ use lubejoint_cosim::master::{
     operating_points, operating_points_csv, operating_points_table, write_atomically, write_csv,
     Coupling, CsvColumns,
 };
-use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
+use lubejoint_cosim::study::{self, zoh_stability, Case, CaseCoupling, ModelChoice};
 use nalgebra::Vector2;
 
 #[derive(Parser)]
@@ -427,8 +427,9 @@ impl RunArgs {
         (overrides, given("ld").then_some(self.ld))
     }
 
-    /// The case, with the run.step the file or the flags give (None: not given).
-    fn case(&self, matches: &ArgMatches) -> Result<(Case, Option<f64>), String> {
+    /// The case, with the run.step the file or the flags give (None: not given) and whether
+    /// a step above the zero-order hold's limit is allowed.
+    fn case(&self, matches: &ArgMatches) -> Result<(Case, Option<f64>, bool), String> {
         if matches.value_source("ld") == Some(ValueSource::CommandLine) {
             positive("ld", self.ld)?;
         }
@@ -441,7 +442,11 @@ impl RunArgs {
             overrides.push(format!("bearing.L={:?}", ld * diameter_m));
         }
         let (file, case) = case_file::parse(&text, &overrides).map_err(error)?;
-        Ok((case, file.run.step_s))
+        Ok((
+            case,
+            file.run.step_s,
+            file.run.allow_unstable_step.unwrap_or(false),
+        ))
     }
 }
 
@@ -514,12 +519,19 @@ fn progress_bar(end_s: f64) -> ProgressBar {
 }
 
 fn run(args: &RunArgs, matches: &ArgMatches) -> Result<(), String> {
-    let (mut case, given_step_s) = args.case(matches)?;
-    if let Some(limit) = study::zoh_stability::settle_zoh_step(&mut case, given_step_s)? {
-        if let CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s }) = case.coupling {
+    let (mut case, given_step_s, allow_unstable) = args.case(matches)?;
+    let limit = zoh_stability::settle_zoh_step(&mut case, given_step_s, allow_unstable)?;
+    if let (Some(limit), CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s })) =
+        (limit, case.coupling)
+    {
+        eprintln!(
+            "zoh: stability limit {:.3e} s (eps = {:.4} at t = {:.6} s); step {step_s:.3e} s",
+            limit.step_limit_s, limit.eps, limit.t_s
+        );
+        if step_s > limit.step_limit_s {
             eprintln!(
-                "zoh: stability limit {:.3e} s (eps = {:.4} at t = {:.6} s); step {step_s:.3e} s",
-                limit.step_limit_s, limit.eps, limit.t_s
+                "cosim: warning: running anyway (run.allow_unstable_step = true): {}",
+                zoh_stability::above_limit(step_s, &limit)
             );
         }
     }

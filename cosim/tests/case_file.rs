@@ -338,6 +338,10 @@ fn combinations_that_cannot_run_are_refused() {
     );
     assert_mentions(&error(&["run.step=1e-7"]), &["run.step", "zoh"]);
     assert_mentions(
+        &error(&["run.allow_unstable_step=true"]),
+        &["run.allow_unstable_step", "zoh", "linearized"],
+    );
+    assert_mentions(
         &error(&["run.coupling=monolithic", "mechanism.crank_speed_0=-100"]),
         &["mechanism.crank_speed_0 = -100", "monolithic"],
     );

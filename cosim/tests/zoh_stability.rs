@@ -99,7 +99,7 @@ fn the_hold_records_k_and_c_only_when_asked() {
 fn settling_the_step_keeps_a_stable_one_and_halves_the_limit_without_one() {
     let case = paper(0.5, &["run.revolutions=0.3", "run.coupling=zoh"]);
     let mut chosen = case.clone();
-    let limit = settle_zoh_step(&mut chosen, None).unwrap().unwrap();
+    let limit = settle_zoh_step(&mut chosen, None, false).unwrap().unwrap();
     assert_eq!(
         chosen.coupling,
         CaseCoupling::Fmi(Coupling::ZeroOrderHold {
@@ -107,7 +107,7 @@ fn settling_the_step_keeps_a_stable_one_and_halves_the_limit_without_one() {
         })
     );
     let mut kept = case.clone();
-    settle_zoh_step(&mut kept, Some(0.9 * limit.step_limit_s)).unwrap();
+    settle_zoh_step(&mut kept, Some(0.9 * limit.step_limit_s), false).unwrap();
     assert_eq!(
         kept.coupling,
         CaseCoupling::Fmi(Coupling::ZeroOrderHold {
@@ -115,11 +115,23 @@ fn settling_the_step_keeps_a_stable_one_and_halves_the_limit_without_one() {
         })
     );
     let mut refused = case.clone();
-    let message = settle_zoh_step(&mut refused, Some(1.1 * limit.step_limit_s)).unwrap_err();
+    let message = settle_zoh_step(&mut refused, Some(1.1 * limit.step_limit_s), false).unwrap_err();
     assert!(message.contains("stability limit"), "{message}");
+    // Unless asked to run it anyway.
+    let mut allowed = case.clone();
+    settle_zoh_step(&mut allowed, Some(1.1 * limit.step_limit_s), true).unwrap();
+    assert_eq!(
+        allowed.coupling,
+        CaseCoupling::Fmi(Coupling::ZeroOrderHold {
+            step_s: 1.1 * limit.step_limit_s
+        })
+    );
     // A linearised case is left alone.
     let mut linearized = paper(0.5, &["run.revolutions=0.3"]);
-    assert_eq!(settle_zoh_step(&mut linearized, Some(1.0)).unwrap(), None);
+    assert_eq!(
+        settle_zoh_step(&mut linearized, Some(1.0), false).unwrap(),
+        None
+    );
 }
 
 #[test]

@@ -80,7 +80,10 @@ def test_python_master_reproduces_the_rust_zoh_master(python_run, run_cosim, har
     """The same scheme at the same step through another importer (rust-fmi vs fmpy): the
     runs are the same arithmetic, so they agree to the resampling error (the Rust CSV is
     resampled at uniform crank angle with Hermite cubics, the Python run linearly here)."""
-    rust = run_cosim(*CASE, "--coupling", "zoh", "--step", repr(STEP_S))
+    # STEP_S is above the hold's stability limit for this case (the force oscillates while the
+    # film is thin, docs/cases.md), which cosim refuses unless asked: both masters run it.
+    rust = run_cosim(*CASE, "--coupling", "zoh", "--step", repr(STEP_S),
+                     "--set", "run.allow_unstable_step=true")
     rms = compare(python_run, rust)
     harness_report(f"python zoh vs rust zoh, both H = {STEP_S:g} s: "
                    f"rel RMS in e over revolution 5 = {rms:.3e}")

@@ -110,7 +110,10 @@ def test_omsimulator_couples_like_the_rust_zero_order_hold_master(revolution, ss
     OMSimulator's 1e-6 s result rows (measured 3.9e-7)."""
     step = ssp_tools.oms_step_size(ssp_file)
     rust = run_cosim("--model", "dynamic", "--ld", "0.5", "--revolutions", "1",
-                     "--coupling", "zoh", "--step", f"{step!r}").data
+                     "--coupling", "zoh", "--step", f"{step!r}",
+                     # The SSD's step is at the hold's stability limit for this case
+                     # (docs/cases.md): run it as OMSimulator does.
+                     "--set", "run.allow_unstable_step=true").data
     rms, _ = ssp_tools.rms_against(rust, revolution["time"], revolution["crank.e_x"],
                                    revolution["crank.e_y"])
     harness_report(f"OMSimulator oms-ma vs rust zoh, both H = {step:g} s: rel RMS in e over "

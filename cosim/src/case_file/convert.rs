@@ -298,6 +298,11 @@ impl RunTable {
         case.coupling = match coupling {
             CouplingName::Linearized => {
                 only("step", self.step_s.is_some(), "zoh")?;
+                only(
+                    "allow_unstable_step",
+                    self.allow_unstable_step.is_some(),
+                    "zoh",
+                )?;
                 let Coupling::Linearized {
                     rtol,
                     atol_n,
@@ -370,6 +375,11 @@ impl RunTable {
             }
             CouplingName::Monolithic => {
                 only("step", self.step_s.is_some(), "zoh")?;
+                only(
+                    "allow_unstable_step",
+                    self.allow_unstable_step.is_some(),
+                    "zoh",
+                )?;
                 for (key, given) in linearized_keys {
                     only(key, given, "linearized")?;
                 }

@@ -124,6 +124,10 @@ pub struct RunTable {
     /// Zoh: the communication step [s].
     #[serde(rename = "step", skip_serializing_if = "Option::is_none")]
     pub step_s: Option<f64>,
+    /// Zoh: run at a `step` above the hold's stability limit anyway (with a warning), e.g. to
+    /// compare with another fixed-step master at its step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allow_unstable_step: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub samples_per_revolution: Option<i64>,
     /// Extra time-series columns.

@@ -64,6 +64,7 @@ coupling = "linearized"  # linearized | zoh | monolithic
 # min_step = 1e-12       # linearized: smallest communication step [s]
 # max_step = 1e-3        # linearized: largest communication step [s]
 # step = 3e-8            # zoh: communication step [s]; absent: half its stability limit
+# allow_unstable_step = false  # zoh: run a step above that limit anyway (with a warning)
 # samples_per_revolution = 360  # output rows per revolution, uniform in crank angle
 # outputs = ["K", "C"]   # extra columns: stiffness K_xx..K_yy, damping C_xx..C_yy
 # bearing_fmu = "fmu-build/JournalBearing.fmu"

@@ -105,11 +105,12 @@ pub fn zoh_step_limit(case: &Case) -> Result<ZohLimit, String> {
 }
 
 /// Settles the communication step of a zero-order-hold `case`: `given_step_s` when it is
-/// within the case's stability limit (an error saying why when it is not), else
-/// [`DEFAULT_FRACTION_OF_LIMIT`] of the limit. Returns the limit; None for other couplings.
+/// within the case's stability limit or `allow_unstable`, else an error saying why; without
+/// one, [`DEFAULT_FRACTION_OF_LIMIT`] of the limit. Returns the limit; None for other couplings.
 pub fn settle_zoh_step(
     case: &mut Case,
     given_step_s: Option<f64>,
+    allow_unstable: bool,
 ) -> Result<Option<ZohLimit>, String> {
     if !matches!(
         case.coupling,
@@ -120,15 +121,15 @@ pub fn settle_zoh_step(
     let limit = zoh_step_limit(case)?;
     let step_s = match given_step_s {
         None => DEFAULT_FRACTION_OF_LIMIT * limit.step_limit_s,
-        Some(given) if given <= limit.step_limit_s => given,
-        Some(given) => return Err(refusal(given, &limit)),
+        Some(given) if given <= limit.step_limit_s || allow_unstable => given,
+        Some(given) => return Err(above_limit(given, &limit)),
     };
     case.coupling = CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s });
     Ok(Some(limit))
 }
 
-/// Why `given` is refused.
-fn refusal(given: f64, limit: &ZohLimit) -> String {
+/// Why `given` is unstable, and what to do instead.
+pub fn above_limit(given: f64, limit: &ZohLimit) -> String {
     format!(
         "run.step = {given:e} s is above the zero-order hold's stability limit for this case, \
          {:.3e} s: holding the film force over a step is explicit Euler in the squeeze-film \
@@ -137,7 +138,7 @@ fn refusal(given: f64, limit: &ZohLimit) -> String {
          docs/theory.md section 4). The limit is tightest at t = {:.6} s, crank angle \
          {:.1} deg, eps = {:.4}, where C reaches {:.3e} N.s/m (from a linearized run of the \
          same case). Use run.step <= {:.3e}, leave run.step out (half the limit is used), or \
-         coupling = \"linearized\"",
+         coupling = \"linearized\" (or set run.allow_unstable_step = true to run it anyway)",
         limit.step_limit_s,
         limit.t_s,
         limit.q_rad.to_degrees(),
