@@ -21,8 +21,12 @@ use super::{MasterError, Parameter};
 pub const EPS_MAX: f64 = 0.999;
 /// Converged when the unbalanced force is below this fraction of the load.
 const FORCE_TOLERANCE: f64 = 1e-9;
-/// Converged when Newton's step is below this fraction of the clearance.
+/// Converged when Newton's step is below this fraction of the clearance, or when no step
+/// reduces the unbalanced force any more, provided that force is below [`FORCE_RESOLUTION`].
 const STEP_TOLERANCE: f64 = 1e-12;
+/// The unbalanced force, as a fraction of the load, below which a stalled iteration has reached
+/// what the film's force resolves (its solvers converge well below this) rather than failed.
+const FORCE_RESOLUTION: f64 = 1e-6;
 const MAX_ITERATIONS: usize = 100;
 /// Halvings of a step that does not reduce |r| before it is taken anyway.
 const MAX_HALVINGS: usize = 30;
@@ -136,13 +140,12 @@ const OUTPUTS: [&str; 12] = [
 impl Bearing {
     fn load(setup: &OperatingPointSetup) -> Result<Self, MasterError> {
         // No time passes: the film is evaluated, never stepped.
-        let slave = super::load(
+        let mut slave = super::load(
             &setup.bearing_fmu,
             "bearing",
             &setup.bearing_parameters,
             1.0,
         )?;
-        let mut slave = slave;
         let mut g = [0.0; 4];
         let refs = slave.real_refs(&["D", "L", "c", "mu"])?;
         slave.get_reals(&refs, &mut g)?;
@@ -301,33 +304,62 @@ fn solve(
             });
         }
         let mut lambda = 1.0;
-        let mut trial_e = within_reach(wanted, eps_now, c);
-        let mut trial = bearing.film(trial_e, speed_rad_s)?;
-        let mut trial_residual = trial.force + load_n;
-        for _ in 0..MAX_HALVINGS {
-            if trial_residual.norm() < residual.norm() {
+        let mut reduced = None;
+        for _ in 0..=MAX_HALVINGS {
+            let trial_e = within_reach(e + step * lambda, eps_now, c);
+            let trial = bearing.film(trial_e, speed_rad_s)?;
+            if (trial.force + load_n).norm() < residual.norm() {
+                reduced = Some((trial_e, trial));
                 break;
             }
             lambda *= 0.5;
-            trial_e = within_reach(e + step * lambda, eps_now, c);
-            trial = bearing.film(trial_e, speed_rad_s)?;
-            trial_residual = trial.force + load_n;
         }
-        let moved = (trial_e - e).norm();
-        e = trial_e;
-        film = trial;
-        residual = trial_residual;
-        if residual.norm() <= FORCE_TOLERANCE * w || moved <= STEP_TOLERANCE * c {
+        let stalled = match reduced {
+            Some((trial_e, trial)) => {
+                let moved = (trial_e - e).norm();
+                e = trial_e;
+                film = trial;
+                residual = film.force + load_n;
+                moved <= STEP_TOLERANCE * c
+            }
+            None => true,
+        };
+        let converged = residual.norm() <= FORCE_TOLERANCE * w
+            || (stalled && residual.norm() <= FORCE_RESOLUTION * w);
+        if converged {
+            // The bearing must hold the inputs of `e` for the engineering outputs.
+            let film = bearing.film(e, speed_rad_s)?;
             return finish(bearing, e, film, load_n, speed_rad_s, iteration);
         }
+        if stalled {
+            return Err(no_convergence(speed_rad_s, iteration, e, c, residual, w));
+        }
     }
-    Err(OperatingPointError::NoConvergence {
+    Err(no_convergence(
         speed_rad_s,
-        iterations: MAX_ITERATIONS,
-        eps: e.norm() / c,
+        MAX_ITERATIONS,
+        e,
+        c,
+        residual,
+        w,
+    ))
+}
+
+fn no_convergence(
+    speed_rad_s: f64,
+    iterations: usize,
+    e: Vector2<f64>,
+    clearance_m: f64,
+    residual: Vector2<f64>,
+    load_n: f64,
+) -> OperatingPointError {
+    OperatingPointError::NoConvergence {
+        speed_rad_s,
+        iterations,
+        eps: e.norm() / clearance_m,
         residual_n: residual.norm(),
-        load_n: w,
-    })
+        load_n,
+    }
 }
 
 /// The operating point at the converged `e`, with the engineering outputs read there.
@@ -341,7 +373,6 @@ fn finish(
 ) -> Result<OperatingPoint, OperatingPointError> {
     let g = bearing.geometry;
     let w = load_n.norm();
-    // The bearing still holds the inputs of `e`: the last evaluation was there.
     let outputs = bearing
         .engineering
         .read(&mut bearing.slave, film.stiffness, film.damping)?;
