@@ -23,7 +23,7 @@ use nalgebra::Vector2;
     long_about = "Couples JournalBearing.fmu (film force from eccentricity and velocities) to \
 SliderCrank.fmu (the mechanism) through FMI 2.0 co-simulation, after Daniel, Machado & Cavalca, \
 Mech. Mach. Theory 99 (2016). All quantities are SI. The defaults are the paper's case: \
-D = 20 mm, c = 20 um, mu = 0.0117 Pa.s, free crank starting at 250 rad/s from top dead centre, \
+D = 20 mm, c = 20 µm, mu = 0.0117 Pa.s, free crank starting at 250 rad/s from top dead centre, \
 gravity along the slider axis."
 )]
 struct Cli {
