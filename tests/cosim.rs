@@ -6,8 +6,8 @@ mod common;
 
 use std::f64::consts::TAU;
 
-use lubejoint_cosim::master::{Coupling, MasterError};
 use lubejoint::physics::Cavitation;
+use lubejoint_cosim::master::{Coupling, MasterError};
 use lubejoint_cosim::study::{errors, run_case, Case, CaseCoupling, CaseResult, ModelChoice};
 
 /// Fails the test unless fmu-build/ holds both FMUs built from the current source (the cases
@@ -62,14 +62,17 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
 #[test]
 fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_run() {
     require_fmus();
-    for ld in [0.2, 1.0] {
+    // (At L/D 0.2 the fed mass-conserving film cannot carry the paper's load: the journal
+    // reaches the clearance in the first revolution, in both couplings.)
+    for ld in [0.5, 1.0] {
         let case = Case::fed_pin(Cavitation::MassConserving, ld);
         let cosim = run(&case);
         let mut reference = case.clone();
         reference.coupling = CaseCoupling::Monolithic;
         let monolithic = run(&reference);
-        let difference = errors::orbit_relative_rms(&cosim.samples, &monolithic.samples, (0.0, 5.0 * TAU))
-            .expect("both runs sample the same crank angles");
+        let difference =
+            errors::orbit_relative_rms(&cosim.samples, &monolithic.samples, (0.0, 5.0 * TAU))
+                .expect("both runs sample the same crank angles");
         eprintln!(
             "mass_conserving L/D = {ld}: relative RMS difference in e over 5 revolutions \
              {:.4} %, {} communication steps",

@@ -8,8 +8,12 @@ use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand,
 use indicatif::{ProgressBar, ProgressStyle};
 
 use lubejoint_cosim::case_file::{self, FilmModelName};
-use lubejoint_cosim::master::{write_csv, Coupling, CsvColumns};
-use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
+use lubejoint_cosim::master::{
+    operating_points, operating_points_csv, operating_points_table, write_atomically, write_csv,
+    Coupling, CsvColumns,
+};
+use lubejoint_cosim::study::{self, zoh_stability, Case, CaseCoupling, ModelChoice};
+use nalgebra::Vector2;
 
 #[derive(Parser)]
 #[command(
@@ -19,7 +23,7 @@ use lubejoint_cosim::study::{self, Case, CaseCoupling, ModelChoice};
     long_about = "Couples JournalBearing.fmu (film force from eccentricity and velocities) to \
 SliderCrank.fmu (the mechanism) through FMI 2.0 co-simulation, after Daniel, Machado & Cavalca, \
 Mech. Mach. Theory 99 (2016). All quantities are SI. The defaults are the paper's case: \
-D = 20 mm, c = 20 um, mu = 0.0117 Pa.s, free crank starting at 250 rad/s from top dead centre, \
+D = 20 mm, c = 20 µm, mu = 0.0117 Pa.s, free crank starting at 250 rad/s from top dead centre, \
 gravity along the slider axis."
 )]
 struct Cli {
@@ -35,6 +39,11 @@ enum Command {
     Run(RunArgs),
     /// Write the paper's case as a commented starting case file.
     NewCase(NewCaseArgs),
+    /// Find where the journal settles under a steady load at each speed (Newton on the
+    /// JournalBearing FMU's force with its stiffness K) and print, and optionally write as CSV,
+    /// the film there: eps, attitude, h_min, p_max, losses, flows, K and C, the Sommerfeld
+    /// number S and K c/W, C c omega/W.
+    OperatingPoint(OperatingPointArgs),
     /// Reproduce the paper's study: every model at every L/D through the FMUs, the global
     /// errors (Tables 3-8), run times (Table 9) and figures, written to results/.
     Reproduce(ReproduceArgs),
@@ -153,6 +162,47 @@ struct NewCaseArgs {
     force: bool,
 }
 
+#[derive(Args)]
+struct OperatingPointArgs {
+    /// The case file: its [bearing] table is used (docs/cases.md); without it the paper's
+    /// bearing (L/D 0.5, Dynamic model)
+    #[arg(long)]
+    case: Option<PathBuf>,
+    /// Override one case-file key, TABLE.KEY=VALUE (as for `cosim run`); repeat for more
+    #[arg(long = "set", value_name = "TABLE.KEY=VALUE")]
+    set: Vec<String>,
+    /// The steady load on the journal, FX,FY [N] (e.g. --load=0,-500)
+    #[arg(long, value_name = "FX,FY", allow_hyphen_values = true, value_parser = parse_load)]
+    load: (f64, f64),
+    /// Journal speeds relative to the bearing [rad/s], comma-separated; negative: clockwise
+    #[arg(
+        long,
+        value_name = "S1[,S2...]",
+        value_delimiter = ',',
+        required = true,
+        allow_hyphen_values = true
+    )]
+    speed: Vec<f64>,
+    /// CSV file to write, one row per speed (the columns are in docs/cases.md)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// The bearing FMU (overrides the case's run.bearing_fmu)
+    #[arg(long)]
+    bearing_fmu: Option<PathBuf>,
+}
+
+fn parse_load(text: &str) -> Result<(f64, f64), String> {
+    let (x, y) = text
+        .split_once(',')
+        .ok_or_else(|| format!("load '{text}' is not of the form FX,FY, e.g. 0,-500"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("load '{text}': '{s}' is not a number"))
+    };
+    Ok((parse(x)?, parse(y)?))
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum QuadratureArg {
     /// Closed-form integrals over the moving limits
@@ -233,9 +283,10 @@ struct RunArgs {
     /// How the bearing and the mechanism are coupled
     #[arg(long, value_enum, default_value = "linearized")]
     coupling: CouplingArg,
-    /// Communication step of --coupling zoh [s]
-    #[arg(long, default_value_t = 1e-7)]
-    step: f64,
+    /// Communication step of --coupling zoh [s]; without it, half the case's stability limit
+    /// (refused above the limit: docs/cases.md)
+    #[arg(long)]
+    step: Option<f64>,
     /// Relative tolerance on the force predicted over a communication step (--coupling linearized)
     #[arg(long, default_value_t = 1e-3)]
     coupling_rtol: f64,
@@ -336,7 +387,11 @@ impl RunArgs {
                 format!("{:?}", self.revolutions),
             ),
             ("coupling", "run.coupling", item(&self.coupling)),
-            ("step", "run.step", format!("{:?}", self.step)),
+            (
+                "step",
+                "run.step",
+                format!("{:?}", self.step.unwrap_or_default()),
+            ),
             (
                 "coupling_rtol",
                 "run.rtol",
@@ -372,15 +427,13 @@ impl RunArgs {
         (overrides, given("ld").then_some(self.ld))
     }
 
-    fn case(&self, matches: &ArgMatches) -> Result<Case, String> {
+    /// The case, with the run.step the file or the flags give (None: not given) and whether
+    /// a step above the zero-order hold's limit is allowed.
+    fn case(&self, matches: &ArgMatches) -> Result<(Case, Option<f64>, bool), String> {
         if matches.value_source("ld") == Some(ValueSource::CommandLine) {
             positive("ld", self.ld)?;
         }
-        let text = match &self.case {
-            Some(path) => std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read the case file {}: {e}", path.display()))?,
-            None => case_file::paper_case_text(FilmModelName::Dynamic, 0.5),
-        };
+        let text = case_text(self.case.as_deref())?;
         let (mut overrides, ld) = self.flag_overrides(matches);
         let error = |e: case_file::CaseError| e.to_string();
         if let Some(ld) = ld {
@@ -388,9 +441,45 @@ impl RunArgs {
             let diameter_m = file.bearing.diameter_m.unwrap_or(0.020);
             overrides.push(format!("bearing.L={:?}", ld * diameter_m));
         }
-        let (_, case) = case_file::parse(&text, &overrides).map_err(error)?;
-        Ok(case)
+        let (file, case) = case_file::parse(&text, &overrides).map_err(error)?;
+        Ok((
+            case,
+            file.run.step_s,
+            file.run.allow_unstable_step.unwrap_or(false),
+        ))
     }
+}
+
+/// The text of the case file at `path`, or of the paper's case.
+fn case_text(path: Option<&Path>) -> Result<String, String> {
+    match path {
+        Some(path) => std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read the case file {}: {e}", path.display())),
+        None => Ok(case_file::paper_case_text(FilmModelName::Dynamic, 0.5)),
+    }
+}
+
+fn operating_point(args: &OperatingPointArgs) -> Result<(), String> {
+    let text = case_text(args.case.as_deref())?;
+    let mut overrides = args.set.clone();
+    if let Some(path) = &args.bearing_fmu {
+        overrides.push(format!("run.bearing_fmu={:?}", path.display().to_string()));
+    }
+    let (_, case) = case_file::parse(&text, &overrides).map_err(|e| e.to_string())?;
+    let setup = study::operating_point_setup(&case);
+    let load_n = Vector2::new(args.load.0, args.load.1);
+    let points = operating_points(&setup, load_n, &args.speed).map_err(|e| e.to_string())?;
+    print!("{}", operating_points_table(&points));
+    if let Some(out) = &args.out {
+        write_atomically(out, &operating_points_csv(&points))
+            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+        eprintln!(
+            "{} operating points written to {}",
+            points.len(),
+            out.display()
+        );
+    }
+    Ok(())
 }
 
 fn new_case(args: &NewCaseArgs) -> Result<(), String> {
@@ -430,7 +519,22 @@ fn progress_bar(end_s: f64) -> ProgressBar {
 }
 
 fn run(args: &RunArgs, matches: &ArgMatches) -> Result<(), String> {
-    let case = args.case(matches)?;
+    let (mut case, given_step_s, allow_unstable) = args.case(matches)?;
+    let limit = zoh_stability::settle_zoh_step(&mut case, given_step_s, allow_unstable)?;
+    if let (Some(limit), CaseCoupling::Fmi(Coupling::ZeroOrderHold { step_s })) =
+        (limit, case.coupling)
+    {
+        eprintln!(
+            "zoh: stability limit {:.3e} s (eps = {:.4} at t = {:.6} s); step {step_s:.3e} s",
+            limit.step_limit_s, limit.eps, limit.t_s
+        );
+        if step_s > limit.step_limit_s {
+            eprintln!(
+                "cosim: warning: running anyway (run.allow_unstable_step = true): {}",
+                zoh_stability::above_limit(step_s, &limit)
+            );
+        }
+    }
     let end_s = case.end_time_s();
     let bar = progress_bar(end_s);
     let mut progress = |t: f64| bar.set_position((1000.0 * t / end_s) as u64);
@@ -565,6 +669,7 @@ fn main() -> ExitCode {
                 .expect("the run subcommand"),
         ),
         Command::NewCase(args) => new_case(args),
+        Command::OperatingPoint(args) => operating_point(args),
         Command::Reproduce(args) => reproduce(args),
         Command::Bench(args) => bench(args),
     };

@@ -3,6 +3,7 @@
 
 mod coupling;
 mod engineering;
+mod operating_point;
 mod output;
 mod sampling;
 mod slave;
@@ -13,7 +14,11 @@ use nalgebra::Vector2;
 
 pub use coupling::{Coupling, CouplingStats};
 pub use engineering::EngineeringOutputs;
-pub use output::{attitude_rad, csv_header, write_csv, CsvColumns};
+pub use operating_point::{
+    operating_points, operating_points_csv, operating_points_table, OperatingPoint,
+    OperatingPointError, OperatingPointSetup, EPS_MAX,
+};
+pub use output::{attitude_rad, csv_header, write_atomically, write_csv, CsvColumns};
 pub use sampling::CrankAngleSampler;
 pub use slave::{Slave, StepOutcome};
 
@@ -106,6 +111,9 @@ pub struct CoSimulationSetup {
     /// on time alone. Its sign also sets the direction of the crank-angle sampling.
     pub end_crank_angle_rad: f64,
     pub points_per_revolution: usize,
+    /// Record K and C at the samples even when the coupling does not need them (the
+    /// zero-order hold); the linearised coupling reads them anyway.
+    pub record_coefficients: bool,
 }
 
 impl CoSimulationSetup {
@@ -181,6 +189,7 @@ pub fn run(
     let stats = {
         let mut coupler = coupling::Coupler::new(&mut bearing, &mut crank, &setup.coupling)?;
         coupler.set_film_state(setup.bearing_has_film_state());
+        coupler.record_coefficients = setup.record_coefficients;
         match setup.coupling {
             Coupling::ZeroOrderHold { step_s } => {
                 check_step("step", step_s)?;

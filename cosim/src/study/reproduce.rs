@@ -395,7 +395,12 @@ fn write_outputs(
                 writeln!(report, "| {} | {} |", run.label, cells(e)).unwrap();
             }
             if let Some(fed) = reference_run(Reference::FedReynolds, false) {
-                writeln!(report, "\n{}", film_history_text(fed, mass_conserving, window)).unwrap();
+                writeln!(
+                    report,
+                    "\n{}",
+                    film_history_text(fed, mass_conserving, window)
+                )
+                .unwrap();
             }
             writeln!(report).unwrap();
         }
