@@ -11,7 +11,7 @@ use lubejoint::physics::{
 
 use super::check::CaseError;
 use super::schema::*;
-use crate::master::{Coupling, Parameter};
+use crate::master::Coupling;
 use crate::study::{Case, CaseCoupling, ModelChoice};
 
 /// The FMU's limit on `quadrature_points` (one pass over them per evaluation).
@@ -129,8 +129,8 @@ impl BearingTable {
             n_z,
             cavitation: match cavitation {
                 CavitationName::Clip => Cavitation::Clip,
-                // The mass-conserving film is set by name below.
-                CavitationName::Reynolds | CavitationName::MassConserving => Cavitation::Reynolds,
+                CavitationName::Reynolds => Cavitation::Reynolds,
+                CavitationName::MassConserving => Cavitation::MassConserving,
             },
             mesh: match b.mesh.unwrap_or(MeshName::Adaptive) {
                 MeshName::Adaptive => FiniteMesh::Adaptive,
@@ -150,34 +150,15 @@ impl BearingTable {
         ] {
             options.validate().map_err(|e| film_error("bearing", e))?;
         }
-        let mut extra = Vec::new();
-        if cavitation == CavitationName::MassConserving {
-            extra.push((
-                "cavitation".to_string(),
-                Parameter::Enumeration(cavitation.item().into()),
-            ));
-        }
         if let Some(p) = b.ambient_pressure_pa {
-            if !(p.is_finite() && p >= 0.0) {
-                return Err(CaseError::range(
-                    "bearing.ambient_pressure",
-                    p,
-                    "must be finite and >= 0 (gauge)",
-                ));
-            }
-            extra.push(("ambient_pressure".to_string(), Parameter::Real(p)));
+            case.finite.ambient_pressure_pa = p;
         }
         if let Some(fill) = b.initial_fill {
-            if !(0.0..=1.0).contains(&fill) {
-                return Err(CaseError::range(
-                    "bearing.initial_fill",
-                    fill,
-                    "must be in [0, 1]",
-                ));
-            }
-            extra.push(("initial_fill".to_string(), Parameter::Real(fill)));
+            case.finite.initial_fill = fill;
         }
-        case.extra_bearing_parameters = extra;
+        case.finite
+            .validate()
+            .map_err(|e| film_error("bearing", e))?;
         Ok(())
     }
 }
@@ -391,12 +372,6 @@ impl RunTable {
                         "must be > 0 with coupling = \"monolithic\" (the library's simulation \
                          samples a crank turning counter-clockwise)",
                     ));
-                }
-                if let Some((name, _)) = case.extra_bearing_parameters.first() {
-                    return Err(CaseError::Combination(format!(
-                        "bearing.{name} needs the FMU: use coupling = \"linearized\" or \"zoh\" \
-                         instead of \"monolithic\""
-                    )));
                 }
                 CaseCoupling::Monolithic
             }

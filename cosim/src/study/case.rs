@@ -63,11 +63,6 @@ pub struct Case {
     pub geometry: BearingGeometry,
     pub quadrature: Quadrature,
     pub finite: FiniteOptions,
-    /// Bearing parameters set by name after all the others, for FMU options the physics of
-    /// this build does not model (a newer FMU's `ambient_pressure`, `initial_fill`, the
-    /// `mass_conserving` cavitation): an FMU without them refuses the run with its message,
-    /// and a monolithic run refuses them.
-    pub extra_bearing_parameters: Vec<(String, Parameter)>,
     /// Crank revolutions to simulate (ignored when `end_time_s` is set).
     pub revolutions: f64,
     /// End the run at this time [s] instead of after `revolutions`.
@@ -94,7 +89,6 @@ impl Case {
             geometry: BearingGeometry::paper(length_to_diameter),
             quadrature: Quadrature::Exact,
             finite: FiniteOptions::default(),
-            extra_bearing_parameters: Vec::new(),
             revolutions: 5.0,
             end_time_s: None,
             coupling: CaseCoupling::Fmi(Coupling::linearized_default()),
@@ -243,7 +237,6 @@ impl Case {
             // The scale of the crank's absolute tolerances on e and v: the bearing's clearance.
             real("clearance", geometry.clearance_m),
         ];
-        bearing.extend(self.extra_bearing_parameters.iter().cloned());
         // A free crank slows down under load: stop on the crank angle, with time as a bound.
         let end_time_s = match self.end_time_s {
             Some(t) => t,

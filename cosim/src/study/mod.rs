@@ -62,12 +62,6 @@ mod monolithic {
     ) -> Result<CaseResult, MasterError> {
         let geometry = case.geometry;
         let invalid = |e: &dyn std::fmt::Display| MasterError::Protocol(e.to_string());
-        if let Some((name, _)) = case.extra_bearing_parameters.first() {
-            return Err(MasterError::Protocol(format!(
-                "the monolithic coupling cannot use the bearing parameter '{name}' (its \
-                 physics is in the FMU only): use coupling = \"linearized\""
-            )));
-        }
         let mut film = Film::new(geometry, &case.film_spec()).map_err(|e| invalid(&e))?;
         let options = SimulationOptions {
             end: match case.end_time_s {

@@ -154,6 +154,7 @@ pub fn reproduce(
         source,
     })?;
     let mut runs: Vec<Run> = Vec::new();
+    let mut failed: Vec<(f64, String, String)> = Vec::new();
     for &ld in &options.ratios {
         for &model in &options.models {
             let references: Vec<Option<Reference>> = if model == ModelChoice::Finite {
@@ -173,7 +174,21 @@ pub fn reproduce(
                     None => model.name().to_string(),
                 };
                 on_case(&format!("{label} at L/D = {ld}"));
-                let result = run_case(&case, progress)?;
+                let result = match run_case(&case, progress) {
+                    Ok(result) => result,
+                    // A fed film that cannot carry the load is a result of the study (the
+                    // journal reaches the clearance), not a reason to lose the others.
+                    Err(error @ MasterError::FilmCollapse { .. })
+                        if matches!(
+                            reference,
+                            Some(Reference::FedReynolds | Reference::MassConserving)
+                        ) =>
+                    {
+                        failed.push((ld, label, error.to_string()));
+                        continue;
+                    }
+                    Err(error) => return Err(error),
+                };
                 runs.push(Run {
                     ld,
                     label,
@@ -233,7 +248,7 @@ pub fn reproduce(
             }
         }
     }
-    let report = write_outputs(out, options, &runs, &fidelity_rows, window)?;
+    let report = write_outputs(out, options, &runs, &failed, &fidelity_rows, window)?;
     Ok(report)
 }
 
@@ -269,6 +284,7 @@ fn write_outputs(
     out: &Path,
     options: &StudyOptions,
     runs: &[Run],
+    failed: &[(f64, String, String)],
     fidelity_rows: &[FidelityRow],
     window: (f64, f64),
 ) -> Result<PathBuf, MasterError> {
@@ -404,6 +420,14 @@ fn write_outputs(
             }
             writeln!(report).unwrap();
         }
+    }
+
+    if !failed.is_empty() {
+        writeln!(report, "## Runs that did not complete\n").unwrap();
+        for (ld, label, error) in failed {
+            writeln!(report, "- {label} at L/D = {ld}: {error}").unwrap();
+        }
+        writeln!(report).unwrap();
     }
 
     writeln!(report, "## Run time (Table 9)\n").unwrap();
