@@ -62,9 +62,10 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
 #[test]
 fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_run() {
     require_fmus();
-    // (At L/D 0.2 the fed mass-conserving film cannot carry the paper's load: the journal
-    // reaches the clearance in the first revolution, in both couplings.)
-    for ld in [0.5, 1.0] {
+    // One L/D: the monolithic run advances the film at each of its ~2e5 integrator steps
+    // (about 3 minutes). At L/D 0.2 the fed film cannot carry the paper's load: the journal
+    // reaches the clearance within the first revolution.
+    for ld in [0.5] {
         let case = Case::fed_pin(Cavitation::MassConserving, ld);
         let cosim = run(&case);
         let mut reference = case.clone();

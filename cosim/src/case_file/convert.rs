@@ -290,7 +290,10 @@ impl RunTable {
                     initial_step_s,
                     min_step_s,
                     max_step_s,
-                } = Coupling::linearized_default()
+                } = Coupling::linearized_for(
+                    case.model == ModelChoice::Finite
+                        && case.finite.cavitation == Cavitation::MassConserving,
+                )
                 else {
                     unreachable!("the default linearized coupling")
                 };

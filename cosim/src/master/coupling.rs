@@ -27,8 +27,17 @@ pub enum Coupling {
 
 impl Coupling {
     pub fn linearized_default() -> Self {
+        Self::linearized_for(false)
+    }
+
+    /// The default linearised coupling for a bearing with or without a film state. A film
+    /// state (the mass-conserving film) is advanced once per communication step, first order
+    /// in the step, so it needs a tighter step: on the study's fed pin over 5 revolutions the
+    /// orbit differs from the monolithic run by 0.15 % RMS in e at rtol 1e-3 and by 0.016 % at
+    /// 1e-4, for twice the steps.
+    pub fn linearized_for(film_state: bool) -> Self {
         Coupling::Linearized {
-            rtol: 1e-3,
+            rtol: if film_state { 1e-4 } else { 1e-3 },
             atol_n: 1e-3,
             initial_step_s: 1e-6,
             min_step_s: 1e-12,

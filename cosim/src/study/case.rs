@@ -110,6 +110,9 @@ impl Case {
         let mut case = Self::paper(ModelChoice::Finite, length_to_diameter);
         case.finite.supply = PIN_FEED;
         case.finite.cavitation = cavitation;
+        case.coupling = CaseCoupling::Fmi(Coupling::linearized_for(
+            cavitation == Cavitation::MassConserving,
+        ));
         case
     }
 

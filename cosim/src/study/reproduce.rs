@@ -169,6 +169,14 @@ pub fn reproduce(
                 let label = match reference {
                     Some(reference) => {
                         case.finite = reference.options(&options.template.finite);
+                        if reference == Reference::MassConserving
+                            && matches!(
+                                case.coupling,
+                                CaseCoupling::Fmi(Coupling::Linearized { .. })
+                            )
+                        {
+                            case.coupling = CaseCoupling::Fmi(Coupling::linearized_for(true));
+                        }
                         reference.label().to_string()
                     }
                     None => model.name().to_string(),
