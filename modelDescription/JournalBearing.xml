@@ -135,7 +135,7 @@
       <Enumeration declaredType="Mesh" start="1"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="accuracy" valueReference="12" description="Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="accuracy" valueReference="12" description="Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1; K and C converge more slowly (at 0.01: K within about 1.4 %, C within 5 % for the plain film; use 1e-3 for analyses built on K and C, see docs/fmus.md)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0001" max="0.1" start="0.01"/>
     </ScalarVariable>
     <!-- index 13 -->

@@ -384,7 +384,11 @@ fn every_declared_pair_of_every_model_matches_central_differences() {
             // that direction selects, and is not linear in it.
             let centred = x[0] == 0.0 && x[1] == 0.0;
             for (i, (name, _)) in s.outputs.iter().enumerate() {
-                if !smooth[i] || (model == "finite" && centred) {
+                // film_volume and cavitated_area_fraction of reynolds and clip sum over the
+                // cells with p > 0: their derivatives are at the rounding level (the seeded
+                // call and the sum of columns differ in the 15th digit of the volume).
+                let cell_count = matches!(name.as_str(), "film_volume" | "cavitated_area_fraction");
+                if !smooth[i] || (model == "finite" && (centred || cell_count)) {
                     continue;
                 }
                 let sum: f64 = (0..5).map(|j| columns[j][i] * seed[j]).sum();

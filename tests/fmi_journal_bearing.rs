@@ -132,9 +132,12 @@ fn film_collapse_and_nan_inputs_discard_the_step() {
             "{value}"
         );
         assert_eq!(fmu.last_successful_time().unwrap(), 0.0);
+        // The outputs after a discard are those of the last accepted point (here the end of
+        // initialization, e = 0: no force), with a warning, not an error.
+        let outputs = get_reals(&mut fmu, &[vr(&import, "F_x")]);
         assert!(
-            is_error(get_reals(&mut fmu, &[vr(&import, "F_x")])),
-            "no output then"
+            !matches!(outputs, Err(Fmi2Error::Error)),
+            "{value}: the outputs after a discard are refused"
         );
         // StepFailed: only terminate/reset/state restore; stepping again is an error.
         assert!(is_error(fmu.do_step(0.0, 1e-3, true)));

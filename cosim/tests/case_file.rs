@@ -345,9 +345,23 @@ fn combinations_that_cannot_run_are_refused() {
         &error(&["run.coupling=monolithic", "mechanism.crank_speed_0=-100"]),
         &["mechanism.crank_speed_0 = -100", "monolithic"],
     );
+    // The monolithic run models the mass-conserving film too (it advances the film content at
+    // each accepted integrator step) ...
+    let monolithic_film = parse(
+        &paper(),
+        &[
+            "run.coupling=monolithic",
+            "bearing.model=finite",
+            "bearing.cavitation=mass_conserving",
+            "bearing.initial_fill=0.5",
+            "bearing.ambient_pressure=1e5",
+        ],
+    );
+    assert!(monolithic_film.is_ok(), "{:?}", monolithic_film.err());
+    // ... while the other films hold the ends at the cavitation pressure.
     assert_mentions(
-        &error(&["run.coupling=monolithic", "bearing.initial_fill=0.5"]),
-        &["bearing.initial_fill", "monolithic"],
+        &error(&["bearing.model=finite", "bearing.ambient_pressure=1e5"]),
+        &["bearing.ambient_pressure", "100000", "mass_conserving"],
     );
     let both = format!("{}\nend_time = 0.1\n", paper());
     assert_mentions(

@@ -259,16 +259,16 @@ def test_film_collapse_discards_the_step(bearing, capture):
     assert "film collapse" in record.message and "eps = 1.006" in record.message
     assert slave.fmu.getRealStatus(fmi2LastSuccessfulTime) == STEP
     assert slave.fmu.getBooleanStatus(fmi2Terminated) is False
-    # The next step after the collapse is refused (state StepFailed) ...
+    # The outputs can still be read: those of the last accepted point, with a warning saying
+    # so (fmpy logs a warning rather than raising) ...
+    capture.clear()
+    assert slave.get("F_x") == accepted_force
+    assert capture.find(WARNING, "last accepted point")
+    # ... but the next step after the collapse is refused (state StepFailed).
     with pytest.raises(FMICallException) as error:
         slave.fmu.doStep(STEP, STEP)
     assert error.value.status == ERROR
     assert capture.find(ERROR, "not allowed in state StepFailed")
-    # ... but the outputs can still be read: those of the last accepted point, with a warning
-    # saying so (fmpy logs a warning rather than raising).
-    capture.clear()
-    assert slave.get("F_x") == accepted_force
-    assert capture.find(WARNING, "last accepted point")
     # Restoring the state before the collapse continues the simulation.
     slave.fmu.setFMUstate(state)
     slave.fmu.doStep(STEP, STEP)

@@ -270,7 +270,7 @@ pub const VARIABLES: &[Variable] = &[
         ACCURACY,
         None,
         0.01,
-        "Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1",
+        "Finite model, mesh = adaptive: target relative error of the film force against the mesh-converged solution, 1e-4 to 0.1; K and C converge more slowly (at 0.01: K within about 1.4 %, C within 5 % for the plain film; use 1e-3 for analyses built on K and C, see docs/fmus.md)",
     )
     .real_range(Some(MIN_ACCURACY), Some(MAX_ACCURACY)),
     enum_parameter(
