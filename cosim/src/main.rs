@@ -49,7 +49,7 @@ enum Command {
     Reproduce(ReproduceArgs),
     /// Measure run times side by side: each case through the FMUs (linearized coupling) and
     /// monolithic, rounds interleaved; prints the FMI overhead and the ratio to the Dynamic
-    /// model, and writes bench.csv and bench.md.
+    /// model, and writes bench.csv and the table of bench.md (between its markers).
     Bench(BenchArgs),
 }
 
@@ -645,10 +645,16 @@ fn bench(args: &BenchArgs) -> Result<(), String> {
     println!("{table}");
     std::fs::create_dir_all(&args.out_dir)
         .and_then(|_| std::fs::write(args.out_dir.join("bench.csv"), study::bench::csv(&rows)))
-        .and_then(|_| std::fs::write(args.out_dir.join("bench.md"), &table))
+        .and_then(|_| {
+            // Only the table between the page's markers: the rest of bench.md is written
+            // by hand (how each number was measured) and must survive a rerun.
+            let page_path = args.out_dir.join("bench.md");
+            let page = std::fs::read_to_string(&page_path).unwrap_or_default();
+            std::fs::write(&page_path, study::bench::with_table(&page, &table))
+        })
         .map_err(|e| format!("cannot write to {}: {e}", args.out_dir.display()))?;
     eprintln!(
-        "bench.csv and bench.md written to {}",
+        "bench.csv and the table of bench.md written to {}",
         args.out_dir.display()
     );
     Ok(())

@@ -188,3 +188,34 @@ mod tests {
         assert_eq!(row(vec![4.0, 1.0, 2.0, 3.0]).median_s(), 2.5);
     }
 }
+
+const TABLE_BEGIN: &str = "<!-- begin cosim bench table -->";
+const TABLE_END: &str = "<!-- end cosim bench table -->";
+
+/// `page` with the text between its table markers replaced by `table` (a page without them
+/// gets them, and the table, at its top).
+pub fn with_table(page: &str, table: &str) -> String {
+    let marked = format!("{TABLE_BEGIN}\n{}\n{TABLE_END}", table.trim_end());
+    match (page.find(TABLE_BEGIN), page.find(TABLE_END)) {
+        (Some(begin), Some(end)) if begin < end => format!(
+            "{}{marked}{}",
+            &page[..begin],
+            &page[end + TABLE_END.len()..]
+        ),
+        _ => format!("{marked}\n\n{page}"),
+    }
+}
+
+#[cfg(test)]
+mod page_tests {
+    use super::with_table;
+
+    #[test]
+    fn the_table_is_replaced_and_the_notes_around_it_kept() {
+        let first = with_table("Notes below.\n", "| a |\n");
+        assert!(first.starts_with("<!-- begin cosim bench table -->\n| a |\n<!-- end"));
+        assert!(first.ends_with("Notes below.\n"));
+        let second = with_table(&first, "| b |");
+        assert_eq!(second, first.replace("| a |", "| b |"));
+    }
+}
