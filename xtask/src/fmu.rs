@@ -309,7 +309,75 @@ pub fn reproduce(extra: &[String]) -> Result {
         &["fonts-dejavu-core"],
         "the figures' text needs a TrueType font",
     )?;
-    cosim("reproduce", extra)
+    cosim("reproduce", extra)?;
+    if extra.iter().any(|a| a.starts_with("--out-dir")) {
+        return Ok(());
+    }
+    publish_study(&root().join("results"), &root().join("docs"))
+}
+
+const STUDY_BEGIN: &str = "<!-- begin study (written by `cargo xtask reproduce`) -->";
+const STUDY_END: &str = "<!-- end study -->";
+/// The L/D whose figures docs/results.md shows (the report has them for every L/D).
+const PUBLISHED_FIGURES: &str = "ld0.5_";
+
+/// Puts the study's REPORT.md into docs/results.md (between its markers, the rest of the page
+/// kept) with the figures of one L/D copied to docs/figures/, so that a visitor sees the
+/// results without running anything.
+fn publish_study(results: &Path, docs: &Path) -> Result {
+    let read = |path: &Path| {
+        fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    };
+    let report = read(&results.join("REPORT.md"))?;
+    let figures = docs.join("figures");
+    fs::create_dir_all(&figures)
+        .map_err(|e| format!("cannot create {}: {e}", figures.display()))?;
+    let mut section = String::new();
+    for line in report.lines() {
+        // Figures: `![name](name)`, beside REPORT.md.
+        if let Some(name) = line.strip_prefix("![").and_then(|l| l.split("](").nth(1)) {
+            let name = name.trim_end_matches(')');
+            if !name.starts_with(PUBLISHED_FIGURES) {
+                continue;
+            }
+            let target = format!("study_{name}");
+            fs::copy(results.join(name), figures.join(&target))
+                .map_err(|e| format!("cannot copy the figure {name}: {e}"))?;
+            section.push_str(&format!("![{name}](figures/{target})\n"));
+            continue;
+        }
+        // The report's title becomes a section of the page.
+        let line = match line.strip_prefix("# ") {
+            Some(title) => format!("## {title}"),
+            None if line.starts_with('#') => format!("#{line}"),
+            None => line.to_string(),
+        };
+        section.push_str(&line);
+        section.push('\n');
+    }
+    let page_path = docs.join("results.md");
+    let page = fs::read_to_string(&page_path).unwrap_or_default();
+    let marked = format!(
+        "{STUDY_BEGIN}\n{section}\nFigures of the other L/D: results/ after `cargo xtask \
+         reproduce`.\n{STUDY_END}"
+    );
+    let page = match (page.find(STUDY_BEGIN), page.find(STUDY_END)) {
+        (Some(begin), Some(end)) if begin < end => {
+            format!(
+                "{}{marked}{}",
+                &page[..begin],
+                &page[end + STUDY_END.len()..]
+            )
+        }
+        _ => format!(
+            "# Results\n\n{marked}\n\n{}",
+            page.trim_start_matches("# Results\n\n")
+        ),
+    };
+    fs::write(&page_path, page)
+        .map_err(|e| format!("cannot write {}: {e}", page_path.display()))?;
+    eprintln!("xtask: wrote the study into {}", page_path.display());
+    Ok(())
 }
 
 /// `cosim <subcommand> <extra>` from the release build, in the workspace root.

@@ -277,7 +277,7 @@ pub fn figures_for_ratio(
     clearance_m: f64,
     curves: &[Curve],
 ) -> Result<Vec<PathBuf>, String> {
-    let stem = format!("ld{ld:.1}");
+    let stem = format!("ld{ld}");
     let paths = [
         dir.join(format!("{stem}_orbit.png")),
         dir.join(format!("{stem}_h_min.png")),

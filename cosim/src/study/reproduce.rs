@@ -438,6 +438,44 @@ fn write_outputs(
         writeln!(report).unwrap();
     }
 
+    writeln!(
+        report,
+        "## Engineering outputs ({})\n\n| L/D | model | min h_min [µm] | at crank angle [°] | \
+         max p_max [MPa] | mean power loss [W] | peak power loss [W] | mean side flow [mm³/s] |\n\
+         |---|---|---|---|---|---|---|---|",
+        revolution_name(window)
+    )
+    .unwrap();
+    for run in by_ratio.values().flatten() {
+        let samples = errors::window(&run.result.samples, window);
+        let Some((h_min, at_deg, _)) = thinnest_film(&run.result.samples, window) else {
+            continue;
+        };
+        let count = samples.len() as f64;
+        let p_max = samples.iter().map(|p| p.film.p_max_pa).fold(0.0, f64::max);
+        let mean_loss = samples.iter().map(|p| p.film.power_loss_w).sum::<f64>() / count;
+        let peak_loss = samples
+            .iter()
+            .map(|p| p.film.power_loss_w)
+            .fold(0.0, f64::max);
+        let mean_side = samples.iter().map(|p| p.film.side_flow_m3_s).sum::<f64>() / count;
+        writeln!(
+            report,
+            "| {} | {} | {:.3} | {at_deg:.0} | {:.1} | {mean_loss:.2} | {peak_loss:.1} | {:.1} |",
+            run.ld,
+            run.label,
+            1e6 * h_min,
+            1e-6 * p_max,
+            1e9 * mean_side
+        )
+        .unwrap();
+    }
+    writeln!(
+        report,
+        "\n(Means over the samples, uniform in crank angle.)\n"
+    )
+    .unwrap();
+
     writeln!(report, "## Run time (Table 9)\n").unwrap();
     writeln!(report, "| L/D | model | coupling | wall [s] | ratio to dynamic | paper [s] | paper ratio | steps | force evaluations |").unwrap();
     writeln!(report, "|---|---|---|---|---|---|---|---|---|").unwrap();
