@@ -265,7 +265,7 @@ fn reset_puts_the_film_back_to_the_initial_fill() {
     assert_eq!(s.reals(&OUTPUTS), fresh.reals(&OUTPUTS), "bit for bit");
 }
 
-/// Issue 20's sequence with the stateful film: e_x = 0.5 c, ω = 250, step; e_x = 1.05 c, step
+/// The discard sequence with the stateful film: e_x = 0.5 c, ω = 250, step; e_x = 1.05 c, step
 /// → fmi2Discard. Every output then reads with fmi2Warning the last accepted point: the
 /// content after the first step with that step's inputs, which a second instance stepped
 /// once gives bit for bit. The status queries and fmi2Terminate answer fmi2OK.

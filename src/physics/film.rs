@@ -127,10 +127,8 @@ pub struct FilmOutput {
     /// Power dissipated in the film by shear [W] (≥ 0).
     pub power_loss_w: f64,
     /// Net flow leaving the film through both ends [m³/s].
-    #[serde(default)]
     pub side_flow_m3_s: f64,
     /// Flow entering the film through the oil supply [m³/s] (0 without a supply).
-    #[serde(default)]
     pub supply_flow_m3_s: f64,
     /// Oil volume in the clearance [m³]. Finite `MassConserving`: Σ θ ∫h dA over the cells,
     /// the film content itself. Finite `Reynolds` and `Clip` do not track what is in the

@@ -324,7 +324,7 @@ const PUBLISHED_FIGURES: &str = "ld0.5_";
 /// Puts the study's REPORT.md into docs/results.md (between its markers, the rest of the page
 /// kept) with the figures of one L/D copied to docs/figures/, so that a visitor sees the
 /// results without running anything.
-fn publish_study(results: &Path, docs: &Path) -> Result {
+pub fn publish_study(results: &Path, docs: &Path) -> Result {
     let read = |path: &Path| {
         fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
     };

@@ -17,7 +17,9 @@
 //! * `sweep-bench` the same, then `python -m lubejoint_sweep bench <args>`: the sweep's speed-up
 //!   on 2 workers and its scheduling overhead per case
 //! * `memcheck` a full life cycle of every FMU under valgrind memcheck (no error, no leak)
-//! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`)
+//! * `reproduce` `fmu`, then `cosim reproduce` (the paper's study into `results/`), then
+//!   `publish-results`
+//! * `publish-results` results/REPORT.md and one L/D's figures into docs/results.md
 //! * `bench`    `fmu`, then `cosim bench` (run times through the FMUs and monolithic, side by
 //!   side; the physics kernels have criterion benches: `cargo bench`)
 //!
@@ -109,8 +111,9 @@ fn main() -> ExitCode {
         Some("memcheck") => memcheck::memcheck(),
         Some("reproduce") => fmu::build_fmus().and_then(|_| fmu::reproduce(&args[1..])),
         Some("bench") => fmu::build_fmus().and_then(|_| fmu::cosim("bench", &args[1..])),
+        Some("publish-results") => fmu::publish_study(&root().join("results"), &root().join("docs")),
         _ => Err(
-            "usage: cargo xtask fmu | xml | validate | cross-check | test [cargo test args] | fmpy | sweep SWEEP.toml --out DIR [args] | sweep-bench [args] | memcheck | reproduce [cosim reproduce args] | bench [cosim bench args]"
+            "usage: cargo xtask fmu | xml | validate | cross-check | test [cargo test args] | fmpy | sweep SWEEP.toml --out DIR [args] | sweep-bench [args] | memcheck | reproduce [cosim reproduce args] | publish-results | bench [cosim bench args]"
                 .into(),
         ),
     };
