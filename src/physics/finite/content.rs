@@ -28,6 +28,15 @@ fn damaged(reason: String) -> FilmError {
 }
 
 impl FilmContent {
+    /// The flows of the step that produced this content. Not inlined: where the caller holds
+    /// an `Option<FilmContent>`, LLVM would otherwise test this field's discriminant before
+    /// the outer one, a branch on the uninitialised bytes of a `None` that valgrind rightly
+    /// reports (harmless, but it hides real reports).
+    #[inline(never)]
+    pub fn step_flows(&self) -> Option<[f64; 2]> {
+        self.step_flows_m3_s
+    }
+
     /// Refuses a content that cannot belong to a mesh of `n_theta` × `m` cells with
     /// clearance `clearance_m`, saying what is wrong.
     pub fn check(&self, n_theta: usize, m: usize, clearance_m: f64) -> Result<(), FilmError> {

@@ -304,7 +304,7 @@ impl Finite {
         output.side_flow_m3_s = flows.side_m3_s;
         output.supply_flow_m3_s = flows.supply_m3_s;
         if let Some(content) = &content {
-            if let Some([side, supply]) = content.step_flows_m3_s {
+            if let Some([side, supply]) = content.step_flows() {
                 output.side_flow_m3_s = side;
                 output.supply_flow_m3_s = supply;
             }
