@@ -12,7 +12,11 @@
 
 use fmi::fmi2::binding::*;
 use fmi::traits::FmiImport;
-use lubejoint_cosim::raw_host::{status_name, RawFmu, Records};
+// The tests' raw C-ABI host, shared with this memory check (which uses part of it).
+#[allow(dead_code)]
+#[path = "../tests/common/raw.rs"]
+mod raw;
+use raw::{status_name, RawFmu, Records};
 use std::ffi::CStr;
 use std::path::PathBuf;
 
@@ -217,7 +221,7 @@ fn lifecycle(fmu: &RawFmu) -> Check {
     let records = Records::default();
     let lib = &fmu.lib;
     let bearing = fmu.identifier == "JournalBearing";
-    let functions = lubejoint_cosim::raw_host::callbacks(&records);
+    let functions = raw::callbacks(&records);
     // SAFETY: valid strings and callbacks, `records` outlives every instance.
     let refused = unsafe {
         lib.fmi2Instantiate(

@@ -10,5 +10,4 @@
 
 pub mod case_file;
 pub mod master;
-pub mod raw_host;
 pub mod study;
