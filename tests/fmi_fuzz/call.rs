@@ -150,6 +150,7 @@ impl<'w> Exec<'w> {
                         let snap = self.snap(slot);
                         snap.phase = StepComplete;
                         snap.initialized = true;
+                        snap.accept_inputs(table);
                     }
                     (status, allowed)
                 }
@@ -296,9 +297,13 @@ impl<'w> Exec<'w> {
                         if status == OK {
                             snap.time = t + step;
                             snap.last_successful = (snap.time, snap.time);
+                            snap.accept_inputs(table);
                         } else if status == DISCARD_STATUS {
                             snap.phase = StepFailed;
                             snap.last_successful = (snap.time, snap.time + step.max(0.0));
+                            if which == BEARING {
+                                snap.return_to_accepted();
+                            }
                         }
                     }
                     (status, allowed)

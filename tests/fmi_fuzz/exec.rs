@@ -493,14 +493,14 @@ impl<'w> Exec<'w> {
                 None => return allowed.with(ERROR_STATUS),
                 Some(var) if var.causality == Causality::Output => {
                     match output_readable(instance.which, table, snap) {
-                        Film::Yes => {}
-                        // After a discarded step an output the model cannot compute at the
-                        // failed inputs is answered with its last value read and fmi2Warning,
-                        // or fmi2Error if it was never read (the instance keeps that record
-                        // across FMU states, which this reference does not follow).
+                        // After a discarded step the outputs are those of the last accepted
+                        // point, answered with fmi2Warning (the SliderCrank's: at the time its
+                        // committed internal steps reached), or fmi2Error where even they
+                        // cannot be computed.
                         _ if snap.phase == StepFailed => {
                             allowed = allowed.with(WARNING_STATUS).with(ERROR_STATUS)
                         }
+                        Film::Yes => {}
                         Film::No => return allowed.with(ERROR_STATUS),
                         Film::Maybe => allowed = allowed.with(ERROR_STATUS),
                     }

@@ -43,9 +43,29 @@ pub(crate) struct Snap {
     pub(crate) initialized: bool,
     pub(crate) reals: HashMap<u32, f64>,
     pub(crate) ints: HashMap<u32, i32>,
+    /// The JournalBearing's inputs at its last accepted point (exit of initialization or the
+    /// last completed step): a discarded step puts its inputs back to them.
+    pub(crate) accepted_inputs: HashMap<u32, f64>,
 }
 
 impl Snap {
+    /// Records the current inputs as the last accepted point.
+    pub(crate) fn accept_inputs(&mut self, table: &Table) {
+        self.accepted_inputs = table
+            .vars
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.ty == Ty::Real)
+            .filter_map(|v| self.reals.get(&v.vr).map(|&x| (v.vr, x)))
+            .collect();
+    }
+
+    /// Puts the inputs back to the last accepted point (after a discarded bearing step).
+    pub(crate) fn return_to_accepted(&mut self) {
+        for (vr, x) in &self.accepted_inputs {
+            self.reals.insert(*vr, *x);
+        }
+    }
+
     pub(crate) fn fresh(table: &Table) -> Self {
         let mut snap = Snap {
             phase: Instantiated,
@@ -56,6 +76,7 @@ impl Snap {
             initialized: false,
             reals: HashMap::new(),
             ints: HashMap::new(),
+            accepted_inputs: HashMap::new(),
         };
         for var in &table.vars {
             if let Some(start) = var.start {
@@ -117,6 +138,15 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
     let supply_pa = s.real(t, "supply_pressure");
     let grooves = s.int(t, "groove_count");
     let (groove_angle, groove_width) = (s.real(t, "groove_angle"), s.real(t, "groove_width"));
+    let (ambient_pa, initial_fill) = (s.real(t, "ambient_pressure"), s.real(t, "initial_fill"));
+    // The mass-conserving film (cavitation 3) needs the finite model; only it takes an ambient
+    // pressure other than 0; the initial fill is checked whatever the options.
+    let film_valid = within(cavitation as f64, 1.0, 3.0)
+        && (cavitation != 3 || model == 4)
+        && ambient_pa.is_finite()
+        && ambient_pa >= 0.0
+        && (ambient_pa == 0.0 || cavitation == 3)
+        && within(initial_fill, 0.0, 1.0);
     // Every supply parameter is checked whichever supply is selected.
     let supply_valid = within(supply as f64, 1.0, 3.0)
         && supply_pa.is_finite()
@@ -130,7 +160,7 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
         && c < 0.5 * d
         && within(model as f64, 1.0, 4.0)
         && within(rule as f64, 1.0, 2.0)
-        && within(cavitation as f64, 1.0, 2.0)
+        && film_valid
         && within(mesh as f64, 1.0, 3.0)
         && within(accuracy, 1e-4, 0.1)
         && within(points as f64, 1.0, 100_000.0)
@@ -150,6 +180,8 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
             // above it has at most about 2 600.
             && (model != 4 || if mesh == 1 { accuracy >= 0.005 } else { n_theta * n_z <= 4096 })
             && supply_pa <= 1e9
+            // A mass-conserving step may also be discarded where e + v h leaves the clearance.
+            && cavitation != 3
     })
 }
 
