@@ -98,6 +98,25 @@ pub struct InvalidParameter {
     pub reason: &'static str,
 }
 
+impl InvalidParameter {
+    /// The parameter's name as the SliderCrank FMU and the case file spell it (`name` is the
+    /// symbol of the equations).
+    pub fn variable_name(&self) -> &'static str {
+        match self.name {
+            "r" => "crank_length",
+            "l" => "rod_length",
+            "a" => "rod_com",
+            "J_c" => "crank_inertia",
+            "J_r" => "rod_inertia",
+            "m_c" => "crank_mass",
+            "m_r" => "rod_mass",
+            "m_s" => "slider_mass",
+            "crank speed" => "crank_speed_0",
+            other => other,
+        }
+    }
+}
+
 impl Parameters {
     /// Rejects non-finite values, non-positive lengths, masses and inertias, negative gravity,
     /// a rod not longer than the crank (the mechanism would lock), and a CoM outside the rod.

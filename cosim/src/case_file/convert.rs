@@ -197,19 +197,7 @@ impl MechanismTable {
             DriveName::ConstantSpeed => CrankDrive::ConstantSpeed { speed_rad_s: speed },
         };
         m.validate().map_err(|e| {
-            // The FMU's variable names, not the symbols of the equations.
-            let key = match e.name {
-                "r" => "crank_length",
-                "l" => "rod_length",
-                "a" => "rod_com",
-                "J_c" => "crank_inertia",
-                "J_r" => "rod_inertia",
-                "m_c" => "crank_mass",
-                "m_r" => "rod_mass",
-                "m_s" => "slider_mass",
-                "crank speed" => "crank_speed_0",
-                other => other,
-            };
+            let key = e.variable_name();
             CaseError::range(&format!("mechanism.{key}"), e.value, e.reason)
         })?;
         // The output is sampled by crank angle, so the crank must turn.

@@ -135,18 +135,7 @@ impl RawParameters {
         };
         parameters.validate().map_err(|e| {
             // Name the FMU variable, not the symbol the mechanism's equations use.
-            let variable = match e.name {
-                "r" => "crank_length",
-                "l" => "rod_length",
-                "a" => "rod_com",
-                "J_c" => "crank_inertia",
-                "J_r" => "rod_inertia",
-                "m_c" => "crank_mass",
-                "m_r" => "rod_mass",
-                "m_s" => "slider_mass",
-                "crank speed" => "crank_speed_0",
-                other => other,
-            };
+            let variable = e.variable_name();
             let reason = format!(
                 "{} (symbol {} of the slider-crank equations)",
                 e.reason, e.name
