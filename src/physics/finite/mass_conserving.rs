@@ -24,6 +24,7 @@
 use super::assemble::{cell, Frame};
 use super::content::FilmContent;
 use super::cyclic_block::CyclicBlockTridiagonal;
+use super::step_system::{solve_block, solve_split, SplitWorkspace, StepRows};
 use super::Finite;
 use crate::physics::{FilmError, Kinematics};
 use nalgebra::Vector2;
@@ -43,16 +44,20 @@ pub struct FilmStep {
     /// Net flow out through both ends, and in through the supply, over the step.
     pub side_flow_m3_s: f64,
     pub supply_flow_m3_s: f64,
-    /// Linear solves of the active-set method.
+    /// Linear solves the step took: separable solves of the split method (each about the
+    /// cost of one `reynolds` solve), plus one per active set the block solver took.
     pub iterations: usize,
 }
 
 /// Buffers of the mass-conserving step.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Workspace {
+    /// The rows of the current active set, and the buffers of their two solvers.
+    rows: StepRows,
+    split: SplitWorkspace,
     system: CyclicBlockTridiagonal,
-    /// Per cell: cavitated (unknown θ, p = 0) in the current active set.
-    cavitated: Vec<bool>,
+    /// Solve every active set by the block solver (the reference the unit tests compare with).
+    block_only: bool,
     /// Solution of the linear system: p on full cells, θ on cavitated ones.
     unknown: Vec<f64>,
     /// (sin, cos) of the bearing-frame face angles 2πk/n, k = 0..=n.
@@ -229,45 +234,40 @@ impl Finite {
                 supply.is_cut(prev(k)) || supply.is_prescribed(prev(k))
             }
         };
-        mc.cavitated.clear();
-        mc.cavitated.extend(
-            (0..cells).map(|cl| !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0),
-        );
+        let rows = &mut mc.rows;
+        rows.reset(n, m, forward);
+        for (cl, flag) in rows.cavitated.iter_mut().enumerate() {
+            *flag = !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0;
+        }
         mc.unknown.resize(cells, 0.0);
+        let solver = &mut inner.ws.solver;
+        let modes = &inner.modes;
         let max_solves = cells + 10;
+        let mut linear_solves = 0;
         for solve in 1..=max_solves {
-            let cav = &mc.cavitated;
-            mc.system.reset(n, m);
-            let system = &mut mc.system;
-            let rhs = &mut mc.unknown;
+            let rows = &mut mc.rows;
             for k in 0..n {
-                let (g_next, g_prev) = (coef.g[k], coef.g[prev(k)]);
                 let s = coef.supply[k];
-                let d = coef.d[k];
-                let block = &mut system.diag[k * m * m..(k + 1) * m * m];
                 if supply.is_prescribed(k) {
                     for j in 0..m {
-                        let w = axial.weight[j];
-                        block[j * m + j] = w * s;
-                        rhs[cell(k, j, m)] = w * s * coef.supply_pressure_pa;
+                        rows.rhs[cell(k, j, m)] = axial.weight[j] * s * coef.supply_pressure_pa;
                     }
                     continue;
                 }
-                let (inflow_fed, outflow_face, inflow_face) = if forward {
-                    (fed_inflow(k), k + 1, k)
-                } else {
-                    (fed_inflow(k), k, k + 1)
-                };
+                let d = coef.d[k];
+                let inflow_fed = fed_inflow(k);
+                let (outflow_face, inflow_face) = if forward { (k + 1, k) } else { (k, k + 1) };
                 let (f_out, f_in) = (flux(outflow_face).abs(), flux(inflow_face).abs());
-                let upstream = if forward { prev(k) } else { next(k) };
+                let upstream = rows.upstream(k);
                 for j in 0..m {
                     let here = cell(k, j, m);
                     let w = axial.weight[j];
+                    let cavitated = rows.cavitated[here];
                     let mut b = w * s * coef.supply_pressure_pa + d * axial.row_sum[j] * ambient;
                     // θ of the cell and of its upstream neighbour: known (1 in full cells and
                     // across a supply edge) or unknown (cavitated).
-                    let own_known = if cav[here] { 0.0 } else { 1.0 };
-                    let up_cavitated = !inflow_fed && cav[cell(upstream, j, m)];
+                    let own_known = if cavitated { 0.0 } else { 1.0 };
+                    let up_cavitated = !inflow_fed && rows.cavitated[cell(upstream, j, m)];
                     let up_known = if up_cavitated { 0.0 } else { 1.0 };
                     // Couette net outflow of the known fractions, written as the Reynolds
                     // source is (no cancellation against c when both are full).
@@ -281,48 +281,57 @@ impl Finite {
                             + frame.e_r * (mesh.cos_face[k + 1] * a - mesh.cos_face[k] * bb));
                     b -= w * couette_known;
                     b += w * storage * before.fraction[here] * mc.h_before[k];
-                    // Neighbour coefficients: the neighbour's p if it is full, its θ (as the
-                    // upstream cell) if it is cavitated.
-                    let theta_coupling = |neighbour: usize| {
-                        if cav[cell(neighbour, j, m)] {
-                            if neighbour == upstream && up_cavitated {
-                                -w * f_in
-                            } else {
-                                0.0
-                            }
-                        } else {
-                            f64::NAN
-                        }
-                    };
-                    let lower = theta_coupling(prev(k));
-                    system.lower[here] = if lower.is_nan() { -w * g_prev } else { lower };
-                    let upper = theta_coupling(next(k));
-                    system.upper[here] = if upper.is_nan() { -w * g_next } else { upper };
-                    if cav[here] {
-                        block[j * m + j] = w * (f_out + storage * mc.h_after[k]);
+                    if cavitated {
+                        rows.diag[here] = w * (f_out + storage * mc.h_after[k]);
                     } else {
-                        block[j * m + j] = w * (g_next + g_prev + s) + d * axial.diag[j];
                         b -= w * storage * mc.h_after[k];
                     }
-                    // Axial couplings to full neighbours in the column.
-                    if j + 1 < m && !cav[cell(k, j + 1, m)] {
-                        block[j * m + j + 1] = d * axial.off[j];
-                    }
-                    if j > 0 && !cav[cell(k, j - 1, m)] {
-                        block[j * m + j - 1] = d * axial.off[j - 1];
-                    }
-                    rhs[here] = b;
+                    rows.inflow[here] = if up_cavitated { w * f_in } else { 0.0 };
+                    rows.rhs[here] = b;
                 }
             }
-            if !system.solve(rhs) {
-                return Err(FilmError::NotConverged {
-                    solver: "mass-conserving film (singular or non-finite step system)",
-                    iterations: solve,
-                    residual: f64::INFINITY,
+            // The split solve on the Reynolds operator's own solver; the block solve where it
+            // cannot (a solver failure, or the interface tolerance not met).
+            let split = (!mc.block_only)
+                .then(|| {
+                    solver
+                        .prepare(coef, modes, &rows.cavitated, solve == 1)
+                        .ok()
+                })
+                .flatten()
+                .map(|()| {
+                    solve_split(
+                        rows,
+                        coef,
+                        axial,
+                        modes,
+                        solver,
+                        &mut mc.split,
+                        &before.fraction,
+                        &mut mc.unknown,
+                    )
                 });
+            linear_solves += split.map_or(0, |outcome| outcome.solves);
+            if !split.is_some_and(|outcome| outcome.accepted) {
+                mc.split.fallbacks += usize::from(!mc.block_only);
+                linear_solves += 1;
+                if let Err(error) =
+                    solve_block(rows, coef, axial, supply, &mut mc.system, &mut mc.unknown)
+                {
+                    return Err(match error {
+                        FilmError::NotConverged {
+                            solver, residual, ..
+                        } => FilmError::NotConverged {
+                            solver,
+                            iterations: solve,
+                            residual,
+                        },
+                        other => other,
+                    });
+                }
             }
             let p_scale = (0..cells)
-                .filter(|&cl| !mc.cavitated[cl])
+                .filter(|&cl| !mc.rows.cavitated[cl])
                 .fold(0.0_f64, |a, cl| a.max(mc.unknown[cl].abs()));
             let mut changed = false;
             for cl in 0..cells {
@@ -330,11 +339,11 @@ impl Finite {
                     continue;
                 }
                 let x = mc.unknown[cl];
-                if mc.cavitated[cl] && x > 1.0 + FRACTION_TOLERANCE {
-                    mc.cavitated[cl] = false;
+                if mc.rows.cavitated[cl] && x > 1.0 + FRACTION_TOLERANCE {
+                    mc.rows.cavitated[cl] = false;
                     changed = true;
-                } else if !mc.cavitated[cl] && x < -tolerance * p_scale {
-                    mc.cavitated[cl] = true;
+                } else if !mc.rows.cavitated[cl] && x < -tolerance * p_scale {
+                    mc.rows.cavitated[cl] = true;
                     changed = true;
                 }
             }
@@ -345,7 +354,7 @@ impl Finite {
             let mut fraction = vec![1.0; cells];
             for cl in 0..cells {
                 let x = mc.unknown[cl];
-                if mc.cavitated[cl] {
+                if mc.rows.cavitated[cl] {
                     inner.pressure[cl] = 0.0;
                     fraction[cl] = x.clamp(0.0, 1.0);
                 } else {
@@ -353,7 +362,7 @@ impl Finite {
                 }
             }
             let p = &mc.unknown;
-            let pressure_of = |cl: usize| if mc.cavitated[cl] { 0.0 } else { p[cl] };
+            let pressure_of = |cl: usize| if mc.rows.cavitated[cl] { 0.0 } else { p[cl] };
             // Flows in the units of the rows, then m³/s (folded half → whole film).
             let (mut side, mut fed) = (0.0, 0.0);
             for k in 0..n {
@@ -374,18 +383,125 @@ impl Finite {
                         fed += w * flux(inflow_face).abs();
                     }
                     if fed_outflow(k) {
-                        let own = if mc.cavitated[here] { p[here] } else { 1.0 };
+                        let own = if mc.rows.cavitated[here] {
+                            p[here]
+                        } else {
+                            1.0
+                        };
                         fed -= w * flux(outflow_face).abs() * own;
                     }
                 }
             }
             let scale = 2.0 * frame.radius_m / (12.0 * mu);
-            return Ok((fraction, [scale * side, scale * fed], solve));
+            return Ok((fraction, [scale * side, scale * fed], linear_solves));
         }
         Err(FilmError::NotConverged {
             solver: "primal-dual active set (mass-conserving film)",
             iterations: max_solves,
             residual: f64::NAN,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::{BearingGeometry, Cavitation, FiniteMesh, FiniteOptions, Supply};
+
+    /// A whirling, squeezing orbit: ε = 0.5 + 0.35 sin(1.7 ω_w t) at the angle ω_w t.
+    fn orbit(g: &BearingGeometry, whirl: f64, t: f64, omega: f64) -> Kinematics {
+        let c = g.clearance_m;
+        let a = 1.7 * whirl;
+        let eps = 0.5 + 0.35 * (a * t).sin();
+        let deps = 0.35 * a * (a * t).cos();
+        let (s, co) = (whirl * t).sin_cos();
+        Kinematics::new(
+            [eps * c * co, eps * c * s],
+            [
+                c * (deps * co - eps * whirl * s),
+                c * (deps * s + eps * whirl * co),
+            ],
+            omega,
+        )
+    }
+
+    /// The split solve (separable solves, upwind sweeps, GMRES on the front fractions) against
+    /// the direct block-cyclic solve of the same steps (an independent method on the same
+    /// equations): fractions and pressures agree to round-off along whirling, squeezing
+    /// orbits with each supply, both senses of rotation and open or closed ends, and the split
+    /// path is the one taken (no fallback).
+    #[test]
+    fn split_solve_matches_the_block_solve() {
+        let g = BearingGeometry::paper(0.5);
+        let grooves = Supply::AxialGrooves {
+            pressure_pa: 3e5,
+            count: 2,
+            angle_rad: 0.4,
+            width_rad: 0.35,
+        };
+        let cases = [
+            (Supply::None, 1e5, 300.0),
+            (Supply::MaxFilmLine { pressure_pa: 2e5 }, 0.0, 300.0),
+            (grooves, 0.0, -300.0),
+            (grooves, 1e5, 40.0),
+        ];
+        for (supply, ambient, omega) in cases {
+            let options = FiniteOptions {
+                n_theta: 48,
+                n_z: 12,
+                mesh: FiniteMesh::Uniform,
+                cavitation: Cavitation::MassConserving,
+                supply,
+                ambient_pressure_pa: ambient,
+                initial_fill: 0.7,
+                ..FiniteOptions::default()
+            };
+            let mut split = Finite::new(g, options).unwrap();
+            let mut block = Finite::new(g, options).unwrap();
+            block.inner.mc.block_only = true;
+            let whirl = 100.0;
+            let step = 2e-4;
+            let (mut worst_fraction, mut worst_pressure, mut fronts) = (0.0_f64, 0.0_f64, 0);
+            for i in 0..150 {
+                let k = orbit(&g, whirl, i as f64 * step, omega);
+                split.advance_film(&k, step).unwrap();
+                block.advance_film(&k, step).unwrap();
+                let (a, b) = (
+                    split.film_fractions().unwrap(),
+                    block.film_fractions().unwrap(),
+                );
+                worst_fraction = a
+                    .iter()
+                    .zip(b)
+                    .fold(worst_fraction, |w, (x, y)| w.max((x - y).abs()));
+                let p_max = block
+                    .inner
+                    .pressure
+                    .iter()
+                    .fold(1.0_f64, |w, p| w.max(p.abs()));
+                worst_pressure = split
+                    .inner
+                    .pressure
+                    .iter()
+                    .zip(&block.inner.pressure)
+                    .fold(worst_pressure, |w, (x, y)| w.max((x - y).abs() / p_max));
+                fronts += split.inner.mc.split.interface_len();
+            }
+            println!("{supply:?} {ambient} {omega}: fractions {worst_fraction:e}, pressures {worst_pressure:e}, interface cells {fronts}");
+            assert!(
+                split.inner.mc.split.fallbacks == 0,
+                "{supply:?}: {} fallbacks",
+                split.inner.mc.split.fallbacks
+            );
+            assert!(fronts > 0, "{supply:?}: no reformation front was crossed");
+            assert!(
+                worst_fraction < 1e-10,
+                "{supply:?}: fractions differ by {worst_fraction:e}"
+            );
+            assert!(
+                worst_pressure < 1e-10,
+                "{supply:?}: pressures differ by {worst_pressure:e}"
+            );
+        }
     }
 }

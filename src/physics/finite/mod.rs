@@ -38,6 +38,7 @@ mod rest;
 mod saved;
 mod sensitivity;
 mod separable;
+mod step_system;
 mod supply;
 mod validate;
 

@@ -1,0 +1,478 @@
+//! The linear system of one active set of the mass-conserving step, and its two solvers.
+//!
+//! With the active set fixed the unknowns are p on the full cells and θ on the cavitated ones
+//! (mass_conserving.rs has the balance of a cell). The system has a structure worth using:
+//!
+//! * a **full row** is the Reynolds row of assemble.rs with p = 0 on the cavitated cells and a
+//!   known right-hand side, except at a reformation front, where the row's upstream neighbour
+//!   is an unfed cavitated cell: the Couette inflow w F_in θ_up then carries that neighbour's
+//!   unknown fraction;
+//! * a **cavitated row** is the upwind transport equation
+//!   w (F_out + S H¹) θ = known + w F_in θ_up + (pressure flow in from its full neighbours),
+//!   lower-triangular along each axial row in the direction of the flow.
+//!
+//! `solve_split` therefore needs only the Reynolds operator's own solver (separable.rs, the one
+//! `reynolds` uses) and upwind sweeps: for the fractions x on the interface R (the cavitated
+//! cells just upstream of a front) the full rows give p(x) by one separable solve and the
+//! sweeps give θ(p), and the fixed point x = θ(p(x))_R is a linear system of |R| unknowns (a
+//! few per axial row and front) that GMRES solves in a handful of iterations, each one
+//! separable solve: the step costs a few `reynolds` solves where a direct solve of the
+//! unsymmetric system costs m³ per column.
+//!
+//! `solve_block` assembles the whole system into one block-cyclic solve (cyclic_block.rs): the
+//! independent reference of the tests, and the fallback should GMRES not reach its tolerance.
+
+use super::assemble::{cell, Columns};
+use super::cyclic_block::CyclicBlockTridiagonal;
+use super::mesh::AxialMesh;
+use super::modes::AxialModes;
+use super::separable::{Rhs, Separable};
+use super::supply::SupplyCells;
+use crate::physics::FilmError;
+
+/// GMRES stops when the fixed-point residual on the interface (film fractions, O(1)) is below
+/// this: far below anything physical, near the round-off of the separable solve.
+const INTERFACE_TOLERANCE: f64 = 1e-13;
+/// The split solution is accepted when its interface fractions agree this well with the
+/// sweep's (otherwise the block solve redoes the set).
+const INTERFACE_ACCEPT: f64 = 1e-11;
+/// No interface index.
+const NONE: usize = usize::MAX;
+
+/// The rows of one active set, in the units of the Reynolds rows (assemble.rs).
+#[derive(Debug, Clone, Default)]
+pub(super) struct StepRows {
+    n: usize,
+    m: usize,
+    /// The film moves toward increasing k (ω ≥ 0).
+    forward: bool,
+    /// Per cell: cavitated (unknown θ, p = 0) in this active set.
+    pub cavitated: Vec<bool>,
+    /// Known terms of every row.
+    pub rhs: Vec<f64>,
+    /// Cavitated rows: the coefficient of their own θ, w (F_out + S H¹).
+    pub diag: Vec<f64>,
+    /// w F_in where the row couples to its upstream neighbour's unknown θ (that neighbour
+    /// cavitated and its film not refilled by a supply on the way), else 0.
+    pub inflow: Vec<f64>,
+}
+
+/// Buffers of the split solver (sized on first use, then reused).
+#[derive(Debug, Clone, Default)]
+pub(super) struct SplitWorkspace {
+    /// The cavitated cells upstream of a front, and each cell's index among them (or NONE).
+    interface: Vec<usize>,
+    index: Vec<usize>,
+    b: Vec<f64>,
+    p: Vec<f64>,
+    theta: Vec<f64>,
+    /// Krylov basis (|R| each), the pressure of each basis vector (cells each), the
+    /// Hessenberg matrix (column-major, (iterations + 1) each), Givens rotations, residuals.
+    basis: Vec<Vec<f64>>,
+    pressures: Vec<Vec<f64>>,
+    hessenberg: Vec<Vec<f64>>,
+    rotations: Vec<(f64, f64)>,
+    g: Vec<f64>,
+    x0: Vec<f64>,
+    work: Vec<f64>,
+    /// Active sets the split solve handed to the block solve (a count for the tests).
+    pub fallbacks: usize,
+}
+
+impl SplitWorkspace {
+    /// The size of the last interface (cavitated cells just upstream of a front).
+    #[cfg(test)]
+    pub fn interface_len(&self) -> usize {
+        self.interface.len()
+    }
+}
+
+/// What the split solve found, for the caller's bookkeeping.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SplitOutcome {
+    /// Separable solves used.
+    pub solves: usize,
+    /// Whether the solution met the interface tolerance (if not, `unknown` is not written).
+    pub accepted: bool,
+}
+
+impl StepRows {
+    pub fn reset(&mut self, n: usize, m: usize, forward: bool) {
+        self.n = n;
+        self.m = m;
+        self.forward = forward;
+        for v in [&mut self.rhs, &mut self.diag, &mut self.inflow] {
+            v.clear();
+            v.resize(n * m, 0.0);
+        }
+        self.cavitated.resize(n * m, false);
+    }
+
+    fn prev(&self, k: usize) -> usize {
+        if k == 0 {
+            self.n - 1
+        } else {
+            k - 1
+        }
+    }
+
+    fn next(&self, k: usize) -> usize {
+        if k + 1 == self.n {
+            0
+        } else {
+            k + 1
+        }
+    }
+
+    /// The θ column the film comes from into column k.
+    pub fn upstream(&self, k: usize) -> usize {
+        if self.forward {
+            self.prev(k)
+        } else {
+            self.next(k)
+        }
+    }
+
+    /// The column k reached `t` columns downstream of column `start`.
+    fn downstream(&self, start: usize, t: usize) -> usize {
+        if self.forward {
+            (start + t) % self.n
+        } else {
+            (start + self.n - t % self.n) % self.n
+        }
+    }
+
+    /// Pressure flow into cavitated cell (k, j) from its neighbours (p = 0 on cavitated cells).
+    fn pressure_inflow(
+        &self,
+        coef: &Columns,
+        axial: &AxialMesh,
+        p: &[f64],
+        k: usize,
+        j: usize,
+    ) -> f64 {
+        let m = self.m;
+        let (prev, next) = (self.prev(k), self.next(k));
+        let w = axial.weight[j];
+        let d = coef.d[k];
+        let mut q = w * (coef.g[k] * p[cell(next, j, m)] + coef.g[prev] * p[cell(prev, j, m)]);
+        if j + 1 < m {
+            q -= d * axial.off[j] * p[cell(k, j + 1, m)];
+        }
+        if j > 0 {
+            q -= d * axial.off[j - 1] * p[cell(k, j - 1, m)];
+        }
+        q
+    }
+
+    /// θ on every cavitated cell from the pressure `p` (0 on them), by the transport rows
+    /// swept along each axial row with the flow; `homogeneous` leaves out the known terms
+    /// (the linear part of the map). Other cells of `theta` are left alone.
+    fn sweep(
+        &self,
+        coef: &Columns,
+        axial: &AxialMesh,
+        p: &[f64],
+        homogeneous: bool,
+        theta: &mut [f64],
+    ) {
+        let (n, m) = (self.n, self.m);
+        let known = |c: usize| if homogeneous { 0.0 } else { self.rhs[c] };
+        for j in 0..m {
+            // A start: a cell whose θ does not wait on its upstream neighbour's.
+            let start = (0..n).find(|&k| {
+                let c = cell(k, j, m);
+                !self.cavitated[c] || self.inflow[c] == 0.0
+            });
+            match start {
+                Some(start) => {
+                    for t in 0..n {
+                        let k = self.downstream(start, t);
+                        let c = cell(k, j, m);
+                        if !self.cavitated[c] {
+                            continue;
+                        }
+                        let mut value = known(c) + self.pressure_inflow(coef, axial, p, k, j);
+                        if self.inflow[c] != 0.0 {
+                            value += self.inflow[c] * theta[cell(self.upstream(k), j, m)];
+                        }
+                        theta[c] = value / self.diag[c];
+                    }
+                }
+                None => {
+                    // The whole axial row is one cavity fed only by itself: θ_k = a_k θ_up +
+                    // r_k around the ring. With θ_k = α_k θ_last + β_k from the column after
+                    // `last` on, θ_last = β/(1 − α) (α < 1: the storage term takes a share
+                    // of every cell's inflow).
+                    let last = self.downstream(0, n - 1);
+                    let (mut alpha, mut beta) = (1.0, 0.0);
+                    for t in 0..n {
+                        let k = self.downstream(0, t);
+                        let c = cell(k, j, m);
+                        let a = self.inflow[c] / self.diag[c];
+                        let r =
+                            (known(c) + self.pressure_inflow(coef, axial, p, k, j)) / self.diag[c];
+                        (alpha, beta) = (a * alpha, a * beta + r);
+                    }
+                    theta[cell(last, j, m)] = beta / (1.0 - alpha);
+                    for t in 0..n - 1 {
+                        let k = self.downstream(0, t);
+                        let c = cell(k, j, m);
+                        let up = theta[cell(self.upstream(k), j, m)];
+                        let r = known(c) + self.pressure_inflow(coef, axial, p, k, j);
+                        theta[c] = (r + self.inflow[c] * up) / self.diag[c];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Right-hand side of the full rows for interface fractions `x` (on top of the known
+    /// terms unless `homogeneous`); 0 on cavitated cells.
+    fn full_rhs(&self, ws: &SplitWorkspace, x: &[f64], homogeneous: bool, b: &mut Vec<f64>) {
+        let m = self.m;
+        b.clear();
+        b.resize(self.n * m, 0.0);
+        for c in 0..self.n * m {
+            if self.cavitated[c] {
+                continue;
+            }
+            let mut value = if homogeneous { 0.0 } else { self.rhs[c] };
+            if self.inflow[c] != 0.0 {
+                let up = cell(self.upstream(c / m), c % m, m);
+                value += self.inflow[c] * x[ws.index[up]];
+            }
+            b[c] = value;
+        }
+    }
+}
+
+/// Solves the rows by separable solves on the full cells and upwind sweeps on the cavitated
+/// ones, the interface fractions by GMRES (module comment). `solver` must be prepared for
+/// `rows.cavitated` on `coef`. `guess` (per cell) starts the interface fractions. On
+/// acceptance `unknown` holds p on the full cells and θ on the cavitated ones.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn solve_split(
+    rows: &StepRows,
+    coef: &Columns,
+    axial: &AxialMesh,
+    modes: &AxialModes,
+    solver: &mut Separable,
+    ws: &mut SplitWorkspace,
+    guess: &[f64],
+    unknown: &mut [f64],
+) -> SplitOutcome {
+    let (n, m) = (rows.n, rows.m);
+    let cells = n * m;
+    ws.index.clear();
+    ws.index.resize(cells, NONE);
+    ws.interface.clear();
+    for c in 0..cells {
+        if !rows.cavitated[c] && rows.inflow[c] != 0.0 {
+            let up = cell(rows.upstream(c / m), c % m, m);
+            if ws.index[up] == NONE {
+                ws.index[up] = ws.interface.len();
+                ws.interface.push(up);
+            }
+        }
+    }
+    let r = ws.interface.len();
+    ws.x0.clear();
+    ws.x0
+        .extend(ws.interface.iter().map(|&c| guess[c].clamp(0.0, 1.0)));
+    ws.theta.clear();
+    ws.theta.resize(cells, 0.0);
+    ws.p.resize(cells, 0.0);
+    // p(x0), θ(p(x0)) and the fixed-point residual θ_R − x0.
+    let mut b = std::mem::take(&mut ws.b);
+    let x0 = std::mem::take(&mut ws.x0);
+    rows.full_rhs(ws, &x0, false, &mut b);
+    solver.solve(modes, Rhs::Cells(&b), &mut ws.p);
+    rows.sweep(coef, axial, &ws.p, false, &mut ws.theta);
+    let mut solves = 1;
+    let residual: Vec<f64> = ws
+        .interface
+        .iter()
+        .zip(&x0)
+        .map(|(&c, x)| ws.theta[c] - x)
+        .collect();
+    let beta = norm(&residual);
+    let mut x = x0.clone();
+    if r > 0 && beta > INTERFACE_TOLERANCE {
+        // GMRES on (I − M) δ = residual, M v = θ(p(v))_R the linear part of the map.
+        let max_iterations = r;
+        ws.basis.resize_with(max_iterations + 1, Vec::new);
+        ws.pressures.resize_with(max_iterations, Vec::new);
+        ws.hessenberg.resize_with(max_iterations, Vec::new);
+        ws.rotations.clear();
+        ws.g.clear();
+        ws.g.resize(max_iterations + 1, 0.0);
+        ws.g[0] = beta;
+        ws.basis[0].clear();
+        ws.basis[0].extend(residual.iter().map(|v| v / beta));
+        let mut iterations = 0;
+        for k in 0..max_iterations {
+            // w = v_k − M v_k; the pressure of v_k is kept to build p(x) at the end.
+            let v = std::mem::take(&mut ws.basis[k]);
+            rows.full_rhs(ws, &v, true, &mut b);
+            let mut pk = std::mem::take(&mut ws.pressures[k]);
+            pk.resize(cells, 0.0);
+            solver.solve(modes, Rhs::Cells(&b), &mut pk);
+            solves += 1;
+            ws.work.clear();
+            ws.work.resize(cells, 0.0);
+            let mut theta_lin = std::mem::take(&mut ws.work);
+            rows.sweep(coef, axial, &pk, true, &mut theta_lin);
+            let mut w: Vec<f64> = ws
+                .interface
+                .iter()
+                .zip(&v)
+                .map(|(&c, vi)| vi - theta_lin[c])
+                .collect();
+            ws.work = theta_lin;
+            ws.pressures[k] = pk;
+            ws.basis[k] = v;
+            // Modified Gram–Schmidt.
+            let mut h = vec![0.0; k + 2];
+            for (i, hi) in h.iter_mut().enumerate().take(k + 1) {
+                let dot: f64 = w.iter().zip(&ws.basis[i]).map(|(a, b)| a * b).sum();
+                *hi = dot;
+                for (a, b) in w.iter_mut().zip(&ws.basis[i]) {
+                    *a -= dot * b;
+                }
+            }
+            let w_norm = norm(&w);
+            h[k + 1] = w_norm;
+            // Apply the earlier rotations, then one that zeroes h[k + 1].
+            for (i, &(cs, sn)) in ws.rotations.iter().enumerate() {
+                let (a, b) = (h[i], h[i + 1]);
+                h[i] = cs * a + sn * b;
+                h[i + 1] = -sn * a + cs * b;
+            }
+            let (a, b) = (h[k], h[k + 1]);
+            let radius = a.hypot(b);
+            let (cs, sn) = if radius > 0.0 {
+                (a / radius, b / radius)
+            } else {
+                (1.0, 0.0)
+            };
+            ws.rotations.push((cs, sn));
+            h[k] = radius;
+            h[k + 1] = 0.0;
+            let gk = ws.g[k];
+            ws.g[k] = cs * gk;
+            ws.g[k + 1] = -sn * gk;
+            ws.hessenberg[k] = h;
+            iterations = k + 1;
+            if ws.g[k + 1].abs() <= INTERFACE_TOLERANCE || w_norm == 0.0 {
+                break;
+            }
+            ws.basis[k + 1].clear();
+            ws.basis[k + 1].extend(w.iter().map(|v| v / w_norm));
+        }
+        // y from the triangle, then x = x0 + V y and p = p(x0) + Σ y_i p(v_i).
+        let mut y = ws.g[..iterations].to_vec();
+        for i in (0..iterations).rev() {
+            let mut s = y[i];
+            for t in i + 1..iterations {
+                s -= ws.hessenberg[t][i] * y[t];
+            }
+            let diagonal = ws.hessenberg[i][i];
+            y[i] = if diagonal != 0.0 { s / diagonal } else { 0.0 };
+        }
+        for (i, &yi) in y.iter().enumerate() {
+            for (xa, v) in x.iter_mut().zip(&ws.basis[i]) {
+                *xa += yi * v;
+            }
+            for (pa, q) in ws.p.iter_mut().zip(&ws.pressures[i]) {
+                *pa += yi * q;
+            }
+        }
+        rows.sweep(coef, axial, &ws.p, false, &mut ws.theta);
+    }
+    let worst = ws
+        .interface
+        .iter()
+        .zip(&x)
+        .fold(0.0_f64, |a, (&c, xi)| a.max((ws.theta[c] - xi).abs()));
+    ws.b = b;
+    ws.x0 = x0;
+    let accepted = worst <= INTERFACE_ACCEPT && ws.p.iter().all(|v| v.is_finite());
+    if accepted {
+        for c in 0..cells {
+            unknown[c] = if rows.cavitated[c] {
+                ws.theta[c]
+            } else {
+                ws.p[c]
+            };
+        }
+    }
+    SplitOutcome { solves, accepted }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|a| a * a).sum::<f64>().sqrt()
+}
+
+/// Solves the rows as one block-cyclic system (the reference and fallback); `unknown` then
+/// holds p on the full cells and θ on the cavitated ones.
+pub(super) fn solve_block(
+    rows: &StepRows,
+    coef: &Columns,
+    axial: &AxialMesh,
+    supply: &SupplyCells,
+    system: &mut CyclicBlockTridiagonal,
+    unknown: &mut [f64],
+) -> Result<(), FilmError> {
+    let (n, m) = (rows.n, rows.m);
+    let cav = &rows.cavitated;
+    system.reset(n, m);
+    for k in 0..n {
+        let (prev, next) = (rows.prev(k), rows.next(k));
+        let (g_next, g_prev) = (coef.g[k], coef.g[prev]);
+        let (s, d) = (coef.supply[k], coef.d[k]);
+        let upstream = rows.upstream(k);
+        let block = &mut system.diag[k * m * m..(k + 1) * m * m];
+        for j in 0..m {
+            let here = cell(k, j, m);
+            let w = axial.weight[j];
+            unknown[here] = rows.rhs[here];
+            if supply.is_prescribed(k) {
+                block[j * m + j] = w * s;
+                continue;
+            }
+            // A θ neighbour's p if it is full, its θ if it is the upstream unknown, else 0.
+            let coupling = |neighbour: usize, g: f64| {
+                if !cav[cell(neighbour, j, m)] {
+                    -w * g
+                } else if neighbour == upstream {
+                    -rows.inflow[here]
+                } else {
+                    0.0
+                }
+            };
+            system.lower[here] = coupling(prev, g_prev);
+            system.upper[here] = coupling(next, g_next);
+            block[j * m + j] = if cav[here] {
+                rows.diag[here]
+            } else {
+                w * (g_next + g_prev + s) + d * axial.diag[j]
+            };
+            if j + 1 < m && !cav[cell(k, j + 1, m)] {
+                block[j * m + j + 1] = d * axial.off[j];
+            }
+            if j > 0 && !cav[cell(k, j - 1, m)] {
+                block[j * m + j - 1] = d * axial.off[j - 1];
+            }
+        }
+    }
+    if system.solve(unknown) {
+        Ok(())
+    } else {
+        Err(FilmError::NotConverged {
+            solver: "mass-conserving film (singular or non-finite step system)",
+            iterations: 1,
+            residual: f64::INFINITY,
+        })
+    }
+}
