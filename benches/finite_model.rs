@@ -207,10 +207,16 @@ fn mass_conserving_bench(crit: &mut Criterion) {
         ("paper30x30", FiniteMesh::Paper),
         ("adaptive", FiniteMesh::Adaptive),
     ] {
-        let reynolds = FiniteOptions { mesh, ..base };
+        let reynolds = FiniteOptions {
+            mesh,
+            // `reynolds` holds the ends at 0.
+            ambient_pressure_pa: 0.0,
+            ..base
+        };
         let mass_conserving = FiniteOptions {
             cavitation: Cavitation::MassConserving,
-            ..reynolds
+            mesh,
+            ..base
         };
         crit.bench_function(
             &format!("mass_conserving/{mesh_name}/reynolds_evaluate"),
@@ -276,6 +282,7 @@ fn mass_conserving_bench(crit: &mut Criterion) {
         mesh: FiniteMesh::Paper,
         n_theta,
         n_z,
+        ambient_pressure_pa: 0.0,
         ..base
     };
     crit.bench_function(

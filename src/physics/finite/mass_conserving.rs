@@ -49,6 +49,18 @@ pub struct FilmStep {
     pub iterations: usize,
 }
 
+/// Which solver takes an active set of the step (step_system.rs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+enum SolverChoice {
+    /// The cheaper by `StepRows::split_is_cheaper`.
+    #[default]
+    Cheaper,
+    #[cfg(test)]
+    Split,
+    #[cfg(test)]
+    Block,
+}
+
 /// Buffers of the mass-conserving step.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Workspace {
@@ -56,14 +68,20 @@ pub(super) struct Workspace {
     rows: StepRows,
     split: SplitWorkspace,
     system: CyclicBlockTridiagonal,
-    /// Solve every active set by the block solver (the reference the unit tests compare with).
-    block_only: bool,
+    /// Which solver takes each active set (the unit tests pin one).
+    choice: SolverChoice,
     /// Solution of the linear system: p on full cells, θ on cavitated ones.
     unknown: Vec<f64>,
     /// (sin, cos) of the bearing-frame face angles 2πk/n, k = 0..=n.
     faces: Vec<(f64, f64)>,
     h_before: Vec<f64>,
     h_after: Vec<f64>,
+    /// The last step's start and end fractions and its length: a step that continues it
+    /// starts the front fractions from their linear extrapolation (only a warm start).
+    last_start: Vec<f64>,
+    last_end: Vec<f64>,
+    last_step_s: f64,
+    guess: Vec<f64>,
 }
 
 impl Workspace {
@@ -240,6 +258,13 @@ impl Finite {
             *flag = !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0;
         }
         mc.unknown.resize(cells, 0.0);
+        mc.guess.clone_from(&before.fraction);
+        if mc.last_end == before.fraction && mc.last_start.len() == cells {
+            let ratio = step_s / mc.last_step_s;
+            for ((g, &end), &start) in mc.guess.iter_mut().zip(&mc.last_end).zip(&mc.last_start) {
+                *g = (end + ratio * (end - start)).clamp(0.0, 1.0);
+            }
+        }
         let solver = &mut inner.ws.solver;
         let modes = &inner.modes;
         let max_solves = cells + 10;
@@ -292,7 +317,14 @@ impl Finite {
             }
             // The split solve on the Reynolds operator's own solver; the block solve where it
             // cannot (a solver failure, or the interface tolerance not met).
-            let split = (!mc.block_only)
+            let use_split = match mc.choice {
+                SolverChoice::Cheaper => rows.split_is_cheaper(),
+                #[cfg(test)]
+                SolverChoice::Split => true,
+                #[cfg(test)]
+                SolverChoice::Block => false,
+            };
+            let split = use_split
                 .then(|| {
                     solver
                         .prepare(coef, modes, &rows.cavitated, solve == 1)
@@ -307,13 +339,13 @@ impl Finite {
                         modes,
                         solver,
                         &mut mc.split,
-                        &before.fraction,
+                        &mc.guess,
                         &mut mc.unknown,
                     )
                 });
             linear_solves += split.map_or(0, |outcome| outcome.solves);
             if !split.is_some_and(|outcome| outcome.accepted) {
-                mc.split.fallbacks += usize::from(!mc.block_only);
+                mc.split.fallbacks += usize::from(split.is_some());
                 linear_solves += 1;
                 if let Err(error) =
                     solve_block(rows, coef, axial, supply, &mut mc.system, &mut mc.unknown)
@@ -393,6 +425,9 @@ impl Finite {
                 }
             }
             let scale = 2.0 * frame.radius_m / (12.0 * mu);
+            mc.last_start.clone_from(&before.fraction);
+            mc.last_end.clone_from(&fraction);
+            mc.last_step_s = step_s;
             return Ok((fraction, [scale * side, scale * fed], linear_solves));
         }
         Err(FilmError::NotConverged {
@@ -458,7 +493,8 @@ mod tests {
             };
             let mut split = Finite::new(g, options).unwrap();
             let mut block = Finite::new(g, options).unwrap();
-            block.inner.mc.block_only = true;
+            split.inner.mc.choice = SolverChoice::Split;
+            block.inner.mc.choice = SolverChoice::Block;
             let whirl = 100.0;
             let step = 2e-4;
             let (mut worst_fraction, mut worst_pressure, mut fronts) = (0.0_f64, 0.0_f64, 0);

@@ -108,6 +108,26 @@ impl StepRows {
         self.cavitated.resize(n * m, false);
     }
 
+    /// Whether the split solve of this active set should cost less than the block solve.
+    /// The split solve's price is the capacitance system of the cavitated cells in partly
+    /// cavitated columns (|P|³/6 to factor, |P|² m to form) and about eight separable solves
+    /// (2 n m² + 2 |P|² each, GMRES taking about six iterations at a contraction near 0.03);
+    /// the block solve's about 3 n m³ in the same units (both calibrated on the bench's
+    /// orbits). A cavity closed off from both ends (ambient_pressure > 0 refills the end rows)
+    /// makes |P| the whole cavity and the block solve the cheaper one.
+    pub fn split_is_cheaper(&self) -> bool {
+        let (n, m) = (self.n as f64, self.m);
+        let partial: usize = self
+            .cavitated
+            .chunks_exact(m)
+            .map(|column| column.iter().filter(|&&c| c).count())
+            .filter(|&count| count < m)
+            .sum();
+        let (p, m) = (partial as f64, m as f64);
+        let split = p * p * p / 6.0 + p * p * m + 8.0 * (2.0 * n * m * m + 2.0 * p * p);
+        split < 3.0 * n * m * m * m
+    }
+
     fn prev(&self, k: usize) -> usize {
         if k == 0 {
             self.n - 1
@@ -233,16 +253,15 @@ impl StepRows {
         let m = self.m;
         b.clear();
         b.resize(self.n * m, 0.0);
-        for c in 0..self.n * m {
+        for (c, value) in b.iter_mut().enumerate() {
             if self.cavitated[c] {
                 continue;
             }
-            let mut value = if homogeneous { 0.0 } else { self.rhs[c] };
+            *value = if homogeneous { 0.0 } else { self.rhs[c] };
             if self.inflow[c] != 0.0 {
                 let up = cell(self.upstream(c / m), c % m, m);
-                value += self.inflow[c] * x[ws.index[up]];
+                *value += self.inflow[c] * x[ws.index[up]];
             }
-            b[c] = value;
         }
     }
 }
@@ -374,8 +393,8 @@ pub(super) fn solve_split(
         let mut y = ws.g[..iterations].to_vec();
         for i in (0..iterations).rev() {
             let mut s = y[i];
-            for t in i + 1..iterations {
-                s -= ws.hessenberg[t][i] * y[t];
+            for (column, yt) in ws.hessenberg[i + 1..iterations].iter().zip(&y[i + 1..]) {
+                s -= column[i] * yt;
             }
             let diagonal = ws.hessenberg[i][i];
             y[i] = if diagonal != 0.0 { s / diagonal } else { 0.0 };
@@ -399,8 +418,8 @@ pub(super) fn solve_split(
     ws.x0 = x0;
     let accepted = worst <= INTERFACE_ACCEPT && ws.p.iter().all(|v| v.is_finite());
     if accepted {
-        for c in 0..cells {
-            unknown[c] = if rows.cavitated[c] {
+        for (c, x) in unknown.iter_mut().enumerate() {
+            *x = if rows.cavitated[c] {
                 ws.theta[c]
             } else {
                 ws.p[c]
