@@ -11,10 +11,11 @@
 //! supply/*: the same warm evaluations with each oil supply (Reynolds cavitation).
 //!
 //! mass_conserving/*: one warm mass-conserving `advance` beside one warm `reynolds` `evaluate`
-//! on the same cells along the same trajectory (fed at the max-film line, ends at 1e5 Pa, so
-//! the film neither starves nor fills over the many orbits a measurement takes): the paper's
-//! 30 × 30 mesh, and the default (adaptive) meshes, where the mass-conserving film's fixed
-//! cells are more numerous than the turning graded ones `reynolds` gets.
+//! on the same cells along the same trajectory and with the same ends, fed so that the film
+//! neither starves nor fills over the many orbits a measurement takes (ends at 0 with the
+//! study's pin grooves; ends at 1e5 Pa with a max-film-line feed): the paper's 30 × 30 mesh,
+//! and the default (adaptive) meshes, where the mass-conserving film's fixed cells are more
+//! numerous than the turning graded ones `reynolds` gets.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lubejoint::physics::{
@@ -198,19 +199,51 @@ fn mass_conserving_bench(crit: &mut Criterion) {
     let path = trajectory(&g);
     // The trajectory's 2000 points span one orbit of the 50 rad/s whirl.
     let step_s = std::f64::consts::TAU / 50.0 / path.len() as f64;
-    let base = FiniteOptions {
-        supply: Supply::MaxFilmLine { pressure_pa: 2e5 },
-        ambient_pressure_pa: 1e5,
-        ..FiniteOptions::default()
-    };
+    // Ends at the cavitation pressure with the study's pin feed (two grooves at ±90°, 1 MPa):
+    // the cavity reaches the ends. Ends open to the atmosphere with a max-film-line feed: the
+    // end rows refill and close the cavity off (the step's harder case).
+    let feeds = [
+        (
+            "ends_at_0",
+            Supply::AxialGrooves {
+                pressure_pa: 1e6,
+                count: 2,
+                angle_rad: std::f64::consts::FRAC_PI_2,
+                width_rad: 20f64.to_radians(),
+            },
+            0.0,
+        ),
+        (
+            "ends_at_1e5",
+            Supply::MaxFilmLine { pressure_pa: 2e5 },
+            1e5,
+        ),
+    ];
+    for (ends, supply, ambient) in feeds {
+        let base = FiniteOptions {
+            supply,
+            ambient_pressure_pa: ambient,
+            ..FiniteOptions::default()
+        };
+        mass_conserving_feed(crit, &g, &path, step_s, ends, base);
+    }
+}
+
+fn mass_conserving_feed(
+    crit: &mut Criterion,
+    g: &BearingGeometry,
+    path: &[Kinematics],
+    step_s: f64,
+    ends: &str,
+    base: FiniteOptions,
+) {
+    let g = *g;
     for (mesh_name, mesh) in [
         ("paper30x30", FiniteMesh::Paper),
         ("adaptive", FiniteMesh::Adaptive),
     ] {
         let reynolds = FiniteOptions {
             mesh,
-            // `reynolds` holds the ends at 0.
-            ambient_pressure_pa: 0.0,
             ..base
         };
         let mass_conserving = FiniteOptions {
@@ -219,7 +252,7 @@ fn mass_conserving_bench(crit: &mut Criterion) {
             ..base
         };
         crit.bench_function(
-            &format!("mass_conserving/{mesh_name}/reynolds_evaluate"),
+            &format!("mass_conserving/{ends}/{mesh_name}/reynolds_evaluate"),
             |b| {
                 let mut m = Finite::new(g, reynolds).unwrap();
                 let mut i = 0;
@@ -239,11 +272,11 @@ fn mass_conserving_bench(crit: &mut Criterion) {
         }
         let orbit = &solves[path.len()..];
         println!(
-            "mass_conserving/{mesh_name}: {:.2} solves per step on average, at most {}",
+            "mass_conserving/{ends}/{mesh_name}: {:.2} solves per step on average, at most {}",
             orbit.iter().sum::<usize>() as f64 / orbit.len() as f64,
             orbit.iter().max().unwrap()
         );
-        crit.bench_function(&format!("mass_conserving/{mesh_name}/advance"), |b| {
+        crit.bench_function(&format!("mass_conserving/{ends}/{mesh_name}/advance"), |b| {
             let mut m = Finite::new(g, mass_conserving).unwrap();
             let mut i = 0;
             b.iter(|| {
@@ -253,7 +286,7 @@ fn mass_conserving_bench(crit: &mut Criterion) {
             })
         });
         crit.bench_function(
-            &format!("mass_conserving/{mesh_name}/advance_and_evaluate"),
+            &format!("mass_conserving/{ends}/{mesh_name}/advance_and_evaluate"),
             |b| {
                 let mut m = Finite::new(g, mass_conserving).unwrap();
                 let mut i = 0;
@@ -282,11 +315,10 @@ fn mass_conserving_bench(crit: &mut Criterion) {
         mesh: FiniteMesh::Paper,
         n_theta,
         n_z,
-        ambient_pressure_pa: 0.0,
         ..base
     };
     crit.bench_function(
-        &format!("mass_conserving/adaptive/reynolds_evaluate_on_{n_theta}x{n_z}_fixed"),
+        &format!("mass_conserving/{ends}/adaptive/reynolds_evaluate_on_{n_theta}x{n_z}_fixed"),
         |b| {
             let mut m = Finite::new(g, same_cells).unwrap();
             let mut i = 0;

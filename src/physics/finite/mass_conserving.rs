@@ -17,9 +17,9 @@
 //!
 //! The complementarity problem is solved by a primal–dual active set on the mixed unknowns
 //! (p in full cells, θ in cavitated ones), warm-started from the last step's set: each
-//! iteration solves the linear system of the current set (a block-cyclic-tridiagonal system
-//! in θ, cyclic_block.rs), moves full cells with p < 0 to the cavity and cavitated cells with
-//! θ > 1 back to the full film.
+//! iteration solves the linear system of the current set (step_system.rs: separable Reynolds
+//! solves and upwind sweeps, or one block-cyclic solve), moves full cells with p < 0 to the
+//! cavity and cavitated cells with θ > 1 back to the full film.
 
 use super::assemble::{cell, Frame};
 use super::content::FilmContent;

@@ -17,7 +17,8 @@
 //! * mesh_layout.rs: the cell counts and gradings the options resolve to.
 //! * validate.rs: which options are accepted; saved.rs: the serialized model.
 //! * content.rs: the mass-conserving film content (film fractions on the fixed mesh);
-//!   mass_conserving.rs: its implicit time step, with the block solver of cyclic_block.rs.
+//!   mass_conserving.rs: its implicit time step; step_system.rs: the linear system of one
+//!   active set, solved by the separable solver and upwind sweeps, or by cyclic_block.rs.
 //!
 //! This file holds the model and its evaluation.
 
