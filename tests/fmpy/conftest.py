@@ -103,6 +103,14 @@ def ssp_file(fmu_dir):
 
 
 @pytest.fixture(scope="session")
+def mass_conserving_ssp(fmu_dir):
+    """The same system with the mass-conserving film's parameter set, written beside it."""
+    return _required_file("LUBEJOINT_MASS_CONSERVING_SSP",
+                          fmu_dir / "SliderCrankBearingMassConserving.ssp",
+                          "run `cargo xtask fmu`")
+
+
+@pytest.fixture(scope="session")
 def cosim():
     """The Rust master's CLI (`cargo xtask test` sets LUBEJOINT_COSIM)."""
     return _required_file("LUBEJOINT_COSIM", ROOT / "target/release/cosim",

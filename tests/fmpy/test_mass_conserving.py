@@ -122,14 +122,6 @@ def test_fmu_state_round_trip_restores_the_film(bearing):
     np.testing.assert_array_equal(march(fresh, 30, 30), first)
 
 
-@pytest.fixture(scope="module")
-def mass_conserving_ssp(fmu_dir):
-    path = fmu_dir / "SliderCrankBearingMassConserving.ssp"
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist (run `cargo xtask fmu`)", pytrace=False)
-    return path
-
-
 def bound_parameter_set(ssp):
     [binding] = read_ssd(str(ssp)).system.parameterBindings  # validates the SSD
     [parameter_set] = binding.parameterValues
@@ -160,3 +152,37 @@ def test_fmpy_runs_the_mass_conserving_ssp(mass_conserving_ssp):
     assert len(result) >= steps
     for name in ("bearing.F_x", "bearing.F_y", "bearing.eps"):
         assert np.all(np.isfinite(result[name])), name
+
+
+def test_a_tiny_step_after_a_full_one_keeps_the_force(bearing):
+    """A known defect, kept as an expected failure (found running the mass-conserving SSP in
+    OMSimulator, whose fixed-step master ends a run off its time grid with one step of about
+    1e-18 s; test_omsimulator.py has that run). The content after a step sits at e + v h of
+    that step's inputs; the next inputs' e differs from it by O(h^2) (the orbit's curvature),
+    and the next step takes that gap as a squeeze over its own length. After a step of 2e-6 s
+    a step of 1e-15 s makes it a squeeze of about 1e3 m/s, the cells it ruptures keep theta
+    slightly below 1 and are held at p = 0: the force drops from 169 N to 42 N and the
+    cavitated area doubles. With the content's own e as the input the same step is harmless,
+    so the fault is the gap, not the step's size."""
+    def after_tiny_step(consistent):
+        slave = stateful_bearing(bearing, f"tiny-step-{consistent}")
+        march(slave, 0, 50)
+        t = 50 * STEP
+        inputs = orbit(t)
+        if consistent:
+            before = orbit(t - STEP)
+            inputs.update(e_x=before["e_x"] + before["v_x"] * STEP,
+                          e_y=before["e_y"] + before["v_y"] * STEP)
+        slave.set(**inputs)
+        force = math.hypot(*slave.get("F_x", "F_y"))
+        slave.fmu.doStep(t, 1e-15)
+        return force, math.hypot(*slave.get("F_x", "F_y"))
+
+    before, after = after_tiny_step(consistent=True)
+    assert after == pytest.approx(before, rel=1e-3)
+    before, after = after_tiny_step(consistent=False)
+    if after != pytest.approx(before, rel=1e-2):
+        pytest.xfail(f"a 1e-15 s step after a full one changes |F| from {before:.1f} N to "
+                     f"{after:.1f} N (the content's eccentricity gap taken as a squeeze)")
+    pytest.fail("a tiny step keeps the force: the defect is fixed, make this a plain assertion "
+                "(and the off-grid OMSimulator test in test_omsimulator.py)")

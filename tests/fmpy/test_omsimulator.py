@@ -119,3 +119,115 @@ def test_omsimulator_couples_like_the_rust_zero_order_hold_master(revolution, ss
     harness_report(f"OMSimulator oms-ma vs rust zoh, both H = {step:g} s: rel RMS in e over "
                    f"the first revolution = {rms:.3e}")
     assert rms < 1e-5
+
+
+# The mass-conserving system (fmu-build/SliderCrankBearingMassConserving.ssp): the same SSD
+# and FMUs, its SSV selecting the finite film with cavitation = mass_conserving, fed at 0.1 MPa
+# on the max-film line, so that the bearing carries its film content from step to step.
+# OMSimulator applies the SSD's binding itself. A revolution is 440 000 of the SSD's steps of
+# a finite-film solve each (about 7 min here), so the run is 0.1 revolution, in which the pin
+# goes from the centre to eps 0.92 and 44 % of the film cavitates.
+MASS_CONSERVING_STEPS = 40_000
+RUST_MASS_CONSERVING = ("--model", "finite", "--ld", "0.5", "--cavitation", "mass-conserving",
+                        "--set", 'bearing.supply="max_film_line"',
+                        "--set", "bearing.supply_pressure=1e5",
+                        "--revolutions", "0.1", "--points-per-rev", "3600")
+
+
+def on_grid_stop_time(step, steps):
+    """The time oms-ma reaches after `steps` steps. It adds the step to its time in doubles
+    and cuts the step that would pass the stop time down to it, so any other stop time (1e-4 s
+    at 6.25e-8 s, say) ends the run with one step of the rounding's size (2.2e-18 s there)."""
+    t = 0.0
+    for _ in range(steps):
+        t += step
+    return t
+
+
+@pytest.fixture(scope="module")
+def mass_conserving_run(omsimulator, mass_conserving_ssp, tmp_path_factory):
+    """MASS_CONSERVING_STEPS of the mass-conserving SSP in OMSimulator, with the parameters in
+    the result file (read back from the FMUs)."""
+    cwd = tmp_path_factory.mktemp("omsimulator-mass-conserving")
+    stop = on_grid_stop_time(ssp_tools.oms_step_size(mass_conserving_ssp), MASS_CONSERVING_STEPS)
+    run(omsimulator, mass_conserving_ssp, cwd, f"--stopTime={stop!r}", "--resultFile=run.csv",
+        "--addParametersToCSV=true")
+    return stop, read_result(cwd / "run.csv")
+
+
+def test_the_mass_conserving_ssp_runs_the_stateful_film(mass_conserving_run, bearing):
+    stop, result = mass_conserving_run
+    assert result["time"][-1] == pytest.approx(stop, rel=1e-12)
+    # The SSV's values as the bearing FMU reports them.
+    assert np.all(result["bearing.model"] == bearing.enum_value("model", "finite"))
+    assert np.all(result["bearing.cavitation"] == bearing.enum_value("cavitation",
+                                                                     "mass_conserving"))
+    assert np.all(result["bearing.supply"] == bearing.enum_value("supply", "max_film_line"))
+    assert np.all(result["bearing.supply_pressure"] == 1e5)
+    for name, column in result.items():
+        assert np.all(np.isfinite(column)), name
+    volume, cavitated = result["bearing.film_volume"], result["bearing.cavitated_area_fraction"]
+    full = np.pi * 0.02 * 0.01 * 2e-5  # pi D L c of the SSV's bearing
+    # initial_fill = 1; OMSimulator's CSV has 12 significant digits.
+    assert volume[0] == pytest.approx(full, rel=1e-11)
+    assert np.all((volume > 0.5 * full) & (volume <= full * (1 + 1e-11)))
+    assert np.all((cavitated >= 0.0) & (cavitated <= 1.0))
+    assert cavitated.max() > 0.3, "the film cavitated (the content is a state worth carrying)"
+    assert result["bearing.eps"].max() < 1.0
+
+
+def test_the_mass_conserving_ssp_couples_like_the_rust_zero_order_hold_master(
+        mass_conserving_run, mass_conserving_ssp, run_cosim, harness_report):
+    """Our Gauss-Seidel master with the force held, at the SSD's step, through the same FMUs
+    and the same parameters: the same run up to the interpolation of OMSimulator's 1e-6 s rows
+    (measured 2.1e-6 in e; film_volume within 6e-6 of the full film)."""
+    _, result = mass_conserving_run
+    step = ssp_tools.oms_step_size(mass_conserving_ssp)
+    rust = run_cosim(*RUST_MASS_CONSERVING, "--coupling", "zoh", "--step", f"{step!r}").data
+    rms, inside = ssp_tools.rms_against(rust, result["time"], result["crank.e_x"],
+                                        result["crank.e_y"])
+    volume = np.interp(rust["time"][inside], result["time"], result["bearing.film_volume"])
+    volume_error = np.abs(volume - rust["film_volume"][inside]).max() / rust["film_volume"][0]
+    harness_report(f"OMSimulator oms-ma, mass-conserving SSP vs rust zoh, both H = {step:g} s: "
+                   f"rel RMS in e over {result['time'][-1]:g} s = {rms:.3e}; film_volume within "
+                   f"{volume_error:.1e} of the full film")
+    assert rms < 1e-5
+    assert volume_error < 1e-4
+
+
+def test_the_mass_conserving_ssp_is_close_to_the_linearised_master(
+        mass_conserving_run, run_cosim, harness_report):
+    """The physical reference: the linearised, adaptive Rust master on the same case (measured
+    3.0e-5 in e)."""
+    _, result = mass_conserving_run
+    rust = run_cosim(*RUST_MASS_CONSERVING, "--coupling", "linearized").data
+    rms, inside = ssp_tools.rms_against(rust, result["time"], result["crank.e_x"],
+                                        result["crank.e_y"])
+    harness_report(f"OMSimulator oms-ma, mass-conserving SSP vs rust linearized: rel RMS in e "
+                   f"over {result['time'][-1]:g} s = {rms:.3e}; max eps "
+                   f"{result['bearing.eps'].max():.4f} vs {rust['eps'][inside].max():.4f}")
+    assert rms < 1e-3
+
+
+# A known defect of the mass-conserving bearing (not OMSimulator's, whose tiny last step FMI
+# allows): after a full step, a step of 2.2e-18 s turns the gap between the content's
+# eccentricity (e + v h of the step before) and the new input e into a squeeze of about 1e6
+# m/s; the cells it ruptures keep theta < 1 and are held at p = 0, so the force collapses.
+OFF_GRID_DEFECT = ("the mass-conserving bearing's force collapses over OMSimulator's 2.2e-18 s "
+                   "last step (measured F_x 4537 N -> 0.043 N, cavitated 0.41 -> 0.87, "
+                   "side_flow 0.9 m3/s)")
+
+
+def test_an_off_grid_stop_time_keeps_the_mass_conserving_force(omsimulator, mass_conserving_ssp,
+                                                                tmp_path):
+    """An expected failure, checked by hand so that a failing run is not taken for it: when
+    the force of the last row holds, the defect is fixed and this test says so."""
+    run(omsimulator, mass_conserving_ssp, tmp_path, "--stopTime=0.0001", "--resultFile=run.csv")
+    result = read_result(tmp_path / "run.csv")
+    force = np.hypot(result["bearing.F_x"], result["bearing.F_y"])
+    assert np.all(np.isfinite(force))
+    # Over the last 1e-6 s row the force changes by about 0.3 %.
+    if force[-1] != pytest.approx(force[-2], rel=0.02):
+        pytest.xfail(OFF_GRID_DEFECT)
+    pytest.fail("the last row's force holds: the off-grid defect is fixed, make this a plain "
+                "assertion")
