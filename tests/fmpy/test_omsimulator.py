@@ -195,18 +195,22 @@ def test_the_mass_conserving_ssp_couples_like_the_rust_zero_order_hold_master(
     assert volume_error < 1e-4
 
 
-def test_the_mass_conserving_ssp_is_close_to_the_linearised_master(
+def test_the_mass_conserving_ssp_is_close_to_the_monolithic_and_linearised_runs(
         mass_conserving_run, run_cosim, harness_report):
-    """The physical reference: the linearised, adaptive Rust master on the same case (measured
-    3.0e-5 in e)."""
+    """The physical references on the same case: the monolithic run (one ODE with the film
+    inside, no FMI) and the linearised, adaptive master (measured 3.0e-5 in e against each).
+    Over a whole revolution (by hand, 13 min) oms-ma stays within 1.3e-3 of the monolithic run
+    while the linearised master drifts to 1.3e-2, from where it accepts steps of 1e-12 s that
+    miss its tolerance (t = 6.6 ms and 22 ms)."""
     _, result = mass_conserving_run
-    rust = run_cosim(*RUST_MASS_CONSERVING, "--coupling", "linearized").data
-    rms, inside = ssp_tools.rms_against(rust, result["time"], result["crank.e_x"],
-                                        result["crank.e_y"])
-    harness_report(f"OMSimulator oms-ma, mass-conserving SSP vs rust linearized: rel RMS in e "
-                   f"over {result['time'][-1]:g} s = {rms:.3e}; max eps "
-                   f"{result['bearing.eps'].max():.4f} vs {rust['eps'][inside].max():.4f}")
-    assert rms < 1e-3
+    for coupling in ("monolithic", "linearized"):
+        rust = run_cosim(*RUST_MASS_CONSERVING, "--coupling", coupling).data
+        rms, inside = ssp_tools.rms_against(rust, result["time"], result["crank.e_x"],
+                                            result["crank.e_y"])
+        harness_report(f"OMSimulator oms-ma, mass-conserving SSP vs rust {coupling}: rel RMS in "
+                       f"e over {result['time'][-1]:g} s = {rms:.3e}; max eps "
+                       f"{result['bearing.eps'].max():.4f} vs {rust['eps'][inside].max():.4f}")
+        assert rms < 1e-3, coupling
 
 
 # A known defect of the mass-conserving bearing (not OMSimulator's, whose tiny last step FMI
