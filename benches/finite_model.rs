@@ -213,11 +213,7 @@ fn mass_conserving_bench(crit: &mut Criterion) {
             },
             0.0,
         ),
-        (
-            "ends_at_1e5",
-            Supply::MaxFilmLine { pressure_pa: 2e5 },
-            1e5,
-        ),
+        ("ends_at_1e5", Supply::MaxFilmLine { pressure_pa: 2e5 }, 1e5),
     ];
     for (ends, supply, ambient) in feeds {
         let base = FiniteOptions {
@@ -242,10 +238,7 @@ fn mass_conserving_feed(
         ("paper30x30", FiniteMesh::Paper),
         ("adaptive", FiniteMesh::Adaptive),
     ] {
-        let reynolds = FiniteOptions {
-            mesh,
-            ..base
-        };
+        let reynolds = FiniteOptions { mesh, ..base };
         let mass_conserving = FiniteOptions {
             cavitation: Cavitation::MassConserving,
             mesh,
@@ -276,15 +269,18 @@ fn mass_conserving_feed(
             orbit.iter().sum::<usize>() as f64 / orbit.len() as f64,
             orbit.iter().max().unwrap()
         );
-        crit.bench_function(&format!("mass_conserving/{ends}/{mesh_name}/advance"), |b| {
-            let mut m = Finite::new(g, mass_conserving).unwrap();
-            let mut i = 0;
-            b.iter(|| {
-                i = (i + 1) % path.len();
-                m.advance(&path[i], step_s).unwrap();
-                black_box(m.last_film_step())
-            })
-        });
+        crit.bench_function(
+            &format!("mass_conserving/{ends}/{mesh_name}/advance"),
+            |b| {
+                let mut m = Finite::new(g, mass_conserving).unwrap();
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) % path.len();
+                    m.advance(&path[i], step_s).unwrap();
+                    black_box(m.last_film_step())
+                })
+            },
+        );
         crit.bench_function(
             &format!("mass_conserving/{ends}/{mesh_name}/advance_and_evaluate"),
             |b| {

@@ -35,7 +35,7 @@ struct Wire {
 }
 
 const WIRE_MAGIC: [u8; 4] = *b"LJst";
-const WIRE_FORMAT: u16 = 3;
+const WIRE_FORMAT: u16 = 4;
 
 /// The first fields of [`Wire`], whose layout never changes, so any state can be told apart.
 #[derive(Deserialize)]

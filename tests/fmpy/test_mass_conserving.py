@@ -155,15 +155,15 @@ def test_fmpy_runs_the_mass_conserving_ssp(mass_conserving_ssp):
 
 
 def test_a_tiny_step_after_a_full_one_keeps_the_force(bearing):
-    """A known defect, kept as an expected failure (found running the mass-conserving SSP in
-    OMSimulator, whose fixed-step master ends a run off its time grid with one step of about
-    1e-18 s; test_omsimulator.py has that run). The content after a step sits at e + v h of
-    that step's inputs; the next inputs' e differs from it by O(h^2) (the orbit's curvature),
-    and the next step takes that gap as a squeeze over its own length. After a step of 2e-6 s
-    a step of 1e-15 s makes it a squeeze of about 1e3 m/s, the cells it ruptures keep theta
-    slightly below 1 and are held at p = 0: the force drops from 169 N to 42 N and the
-    cavitated area doubles. With the content's own e as the input the same step is harmless,
-    so the fault is the gap, not the step's size."""
+    """Found running the mass-conserving SSP in OMSimulator, whose fixed-step master ends a run
+    off its time grid with one step of about 1e-18 s (test_omsimulator.py has that run). The
+    content after a step sits at e + v h of that step's inputs; the next inputs' e differs from
+    it by O(h^2) (the orbit's curvature). A bearing that closed that gap within the next step
+    took it, after a step of 2e-6 s, as a squeeze of about 1e3 m/s over a step of 1e-15 s: the
+    cells it ruptured kept theta slightly below 1 and were held at p = 0, and |F| fell from 169
+    N to 42 N. It closes the gap at the rate of the step that left it, so a tiny step changes
+    the film, and the force, by O(its length): the expected value is continuity, the force
+    before the step; the same step from inputs at the content's own e is the control."""
     def after_tiny_step(consistent):
         slave = stateful_bearing(bearing, f"tiny-step-{consistent}")
         march(slave, 0, 50)
@@ -181,8 +181,4 @@ def test_a_tiny_step_after_a_full_one_keeps_the_force(bearing):
     before, after = after_tiny_step(consistent=True)
     assert after == pytest.approx(before, rel=1e-3)
     before, after = after_tiny_step(consistent=False)
-    if after != pytest.approx(before, rel=1e-2):
-        pytest.xfail(f"a 1e-15 s step after a full one changes |F| from {before:.1f} N to "
-                     f"{after:.1f} N (the content's eccentricity gap taken as a squeeze)")
-    pytest.fail("a tiny step keeps the force: the defect is fixed, make this a plain assertion "
-                "(and the off-grid OMSimulator test in test_omsimulator.py)")
+    assert after == pytest.approx(before, rel=1e-3)

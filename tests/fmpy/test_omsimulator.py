@@ -213,25 +213,16 @@ def test_the_mass_conserving_ssp_is_close_to_the_monolithic_and_linearised_runs(
         assert rms < 1e-3, coupling
 
 
-# A known defect of the mass-conserving bearing (not OMSimulator's, whose tiny last step FMI
-# allows): after a full step, a step of 2.2e-18 s turns the gap between the content's
-# eccentricity (e + v h of the step before) and the new input e into a squeeze of about 1e6
-# m/s; the cells it ruptures keep theta < 1 and are held at p = 0, so the force collapses.
-OFF_GRID_DEFECT = ("the mass-conserving bearing's force collapses over OMSimulator's 2.2e-18 s "
-                   "last step (measured F_x 4537 N -> 0.043 N, cavitated 0.41 -> 0.87, "
-                   "side_flow 0.9 m3/s)")
-
-
 def test_an_off_grid_stop_time_keeps_the_mass_conserving_force(omsimulator, mass_conserving_ssp,
                                                                 tmp_path):
-    """An expected failure, checked by hand so that a failing run is not taken for it: when
-    the force of the last row holds, the defect is fixed and this test says so."""
+    """oms-ma cuts its last step to the stop time, so 1e-4 s ends on a step of 2.2e-18 s. The
+    film content sits at e + v h of the step before; the new input e differs from it by O(h^2),
+    and a bearing that closed that gap within the tiny step took it as a squeeze of ~1e6 m/s
+    (F_x 4537 N -> 0.043 N in the last row). It closes the gap at the rate of the step that
+    left it, so the last row's force follows the row before (the expected value: continuity;
+    over a regular 1e-6 s row the force changes by about 0.3 %)."""
     run(omsimulator, mass_conserving_ssp, tmp_path, "--stopTime=0.0001", "--resultFile=run.csv")
     result = read_result(tmp_path / "run.csv")
     force = np.hypot(result["bearing.F_x"], result["bearing.F_y"])
     assert np.all(np.isfinite(force))
-    # Over the last 1e-6 s row the force changes by about 0.3 %.
-    if force[-1] != pytest.approx(force[-2], rel=0.02):
-        pytest.xfail(OFF_GRID_DEFECT)
-    pytest.fail("the last row's force holds: the off-grid defect is fixed, make this a plain "
-                "assertion")
+    assert force[-1] == pytest.approx(force[-2], rel=0.02)

@@ -21,6 +21,10 @@ pub(super) struct FilmContent {
     /// rates, so that Σ h (supply − side) over the steps is the change of the oil volume to
     /// round-off, which flows recomputed from a later pressure field would only approximate.
     pub step_flows_m3_s: Option<[f64; 2]>,
+    /// Length of the step that produced this content [s] (None for the initial fill): the
+    /// next step closes the gap between this content's eccentricity and its input at this
+    /// step's rate (mass_conserving.rs).
+    pub step_s: Option<f64>,
 }
 
 fn damaged(reason: String) -> FilmError {
@@ -62,6 +66,13 @@ impl FilmContent {
         if let Some(flows) = self.step_flows_m3_s {
             if !flows.iter().all(|q| q.is_finite()) {
                 return Err(damaged(format!("step flows {flows:?} m³/s are not finite")));
+            }
+        }
+        if let Some(step_s) = self.step_s {
+            if !(step_s.is_finite() && step_s > 0.0) {
+                return Err(damaged(format!(
+                    "step length {step_s} s is not finite and > 0"
+                )));
             }
         }
         let [ex, ey] = self.eccentricity_m;

@@ -115,6 +115,7 @@ impl Finite {
             fraction: vec![self.options.initial_fill; self.inner.pressure.len()],
             eccentricity_m: [e.x, e.y],
             step_flows_m3_s: None,
+            step_s: None,
         })
     }
 
@@ -167,7 +168,17 @@ impl Finite {
         }
         kinematics.validate(&self.geometry)?;
         let before = self.content_or_initial(kinematics.eccentricity_m);
-        let after_e = kinematics.eccentricity_m + kinematics.velocity_m_s * step_s;
+        // The content sits where the last step's inputs said the journal would be (e + vΔt);
+        // the input now differs by the master's extrapolation error, O(Δt²). Closing that gap
+        // within this step would make it a squeeze at gap/Δt: harmless at Δt ≈ Δt_last,
+        // a rupture of the whole film over a tiny step after a full one (an importer's
+        // off-grid last step). So a step closes the gap at the rate of the step that left
+        // it, the share Δt/Δt_last (≤ 1), and carries the rest; oil stays exactly conserved.
+        let content_e = Vector2::from(before.eccentricity_m);
+        let share = before.step_s.map_or(1.0, |last| (step_s / last).min(1.0));
+        let after_e = content_e
+            + (kinematics.eccentricity_m - content_e) * share
+            + kinematics.velocity_m_s * step_s;
         let target = Kinematics {
             eccentricity_m: after_e,
             ..*kinematics
@@ -189,6 +200,7 @@ impl Finite {
             fraction: fractions,
             eccentricity_m: [after_e.x, after_e.y],
             step_flows_m3_s: Some(flows),
+            step_s: Some(step_s),
         };
         let volume_after = self.content_volume(&after);
         self.content = Some(after);
