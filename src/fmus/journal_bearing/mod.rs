@@ -258,6 +258,17 @@ impl Parameters {
             ..FiniteOptions::default()
         };
         finite.validate().map_err(parameter_error)?;
+        // Every cavitation option of the finite model holds the ends at ambient_pressure; the
+        // short-bearing closed forms hold them at the cavitation pressure, so a nonzero value
+        // there would be ignored, not modelled.
+        if self.ambient_pressure_pa != 0.0 && self.model != MODEL_FINITE {
+            return Err(ParameterError::new(
+                "ambient_pressure",
+                self.ambient_pressure_pa,
+                "other than 0 needs model = finite (the short-bearing models hold the ends at \
+                 the cavitation pressure)",
+            ));
+        }
         Ok(match self.model {
             MODEL_SOMMERFELD => FilmSpec::Sommerfeld,
             MODEL_GUMBEL => FilmSpec::Gumbel,

@@ -6,9 +6,12 @@
 //!   (A p)_kj = w_j [g_k (p_kj − p_k+1,j) + g_k−1 (p_kj − p_k−1,j)] + d_k (T p_k·)_j,
 //!   g_k = Δz h³(ψ_k+1) / (R² Δψ between centres k and k + 1)   (θ flux, face value of h³),
 //!   d_k = Δψ_k h³(ψ_centre k)                                   (z flux: h depends on θ only),
-//!   b_kj = w_j β_k,  β_k = −Δz [6μω (h(ψ_k+1) − h(ψ_k)) + 12μ ∫_cell ∂t h dψ],
+//!   b_kj = w_j β_k + d_k t_j p_a,  β_k = −Δz [6μω (h(ψ_k+1) − h(ψ_k)) + 12μ ∫_cell ∂t h dψ],
 //!
-//! with T the folded axial operator and w_j its weights (mesh.rs). The Couette term is the
+//! with T the folded axial operator, w_j its weights and t_j its row sums (mesh.rs: zero but
+//! for the end row, whose wall conductance reaches the end z = ±L/2). The ends are held at the
+//! ambient pressure p_a (gauge, above the cavitation pressure), which enters the end row as the
+//! source d_k t_j p_a; with p_a = 0 the ends are at the cavitation pressure. The Couette term is the
 //! exact difference of face values and the squeeze term the exact cell integral, so the scheme
 //! conserves mass cell by cell. In the line-of-centres frame h = c + e_r cos ψ + e_t sin ψ
 //! (e_t = 0 at the evaluation point) and ∂t h = v_r cos ψ + v_t sin ψ.
@@ -20,6 +23,7 @@ use super::mesh::{AxialMesh, ThetaMesh};
 ///
 /// An oil supply (supply.rs) adds a conductance `supply_k` from each cell of column k to the
 /// supply pressure: (A p)_kj gains w_j supply_k p_kj and b_kj gains w_j supply_k p_supply.
+/// The ends add b_kj += d_k t_j p_a (`ambient_pa`; for derivative coefficients, dd_k t_j p_a).
 #[derive(Debug, Clone, Default)]
 pub(super) struct Columns {
     pub g: Vec<f64>,
@@ -27,6 +31,8 @@ pub(super) struct Columns {
     pub beta: Vec<f64>,
     pub supply: Vec<f64>,
     pub supply_pressure_pa: f64,
+    /// Gauge pressure p_a at both ends [Pa].
+    pub ambient_pa: f64,
     pub force_r: Vec<f64>,
     pub force_t: Vec<f64>,
 }
@@ -43,6 +49,8 @@ pub(super) struct Frame {
     pub v_t: f64,
     pub omega: f64,
     pub circumferential_flow: bool,
+    /// Gauge pressure at both ends z = ±L/2 [Pa] (0: the cavitation pressure).
+    pub ambient_pa: f64,
 }
 
 /// A direction of differentiation of the coefficients.
@@ -80,12 +88,19 @@ impl Columns {
         self.beta[k] + self.supply[k] * self.supply_pressure_pa
     }
 
+    /// d_k p_a: the end source of column k is t_j times this (t_j the axial row sums).
+    #[inline]
+    pub fn end_source(&self, k: usize) -> f64 {
+        self.d[k] * self.ambient_pa
+    }
+
     /// Coefficients at `frame` on `mesh`.
     pub fn fill(&mut self, mesh: &ThetaMesh, axial: &AxialMesh, frame: &Frame) {
         let n = mesh.n;
         self.resize(n);
         self.supply.fill(0.0);
         self.supply_pressure_pa = 0.0;
+        self.ambient_pa = frame.ambient_pa;
         let (c, x, dz) = (frame.clearance_m, frame.e_r, axial.dz);
         let (mu, r) = (frame.viscosity_pa_s, frame.radius_m);
         for k in 0..n {
@@ -121,6 +136,8 @@ impl Columns {
         self.resize(n);
         self.supply.fill(0.0);
         self.supply_pressure_pa = 0.0;
+        // p_a does not move: the end source's derivative is dd_k t_j p_a.
+        self.ambient_pa = frame.ambient_pa;
         let (c, x, dz) = (frame.clearance_m, frame.e_r, axial.dz);
         let (mu, r) = (frame.viscosity_pa_s, frame.radius_m);
         let moving = direction == Perturbation::Radial;
@@ -209,11 +226,11 @@ pub(super) fn apply(coef: &Columns, axial: &AxialMesh, x: &[f64], y: &mut [f64])
     }
 }
 
-/// b_kj = w_j (β_k + supply_k p_supply).
+/// b_kj = w_j (β_k + supply_k p_supply) + t_j d_k p_a.
 #[inline]
 pub(super) fn source(coef: &Columns, axial: &AxialMesh, c: usize) -> f64 {
-    let m = axial.m;
-    axial.weight[c % m] * coef.column_source(c / m)
+    let (k, j) = (c / axial.m, c % axial.m);
+    axial.weight[j] * coef.column_source(k) + axial.row_sum[j] * coef.end_source(k)
 }
 
 /// F_loc = Σ 2 w_j p_kj (force_r_k, force_t_k).

@@ -1,6 +1,7 @@
 //! Cavitation: the linear solve (Clip) and the complementarity problem (Reynolds).
 //!
-//! Reynolds: find p with p ≥ 0, r = A p − b ≥ 0, p·r = 0 (cell by cell), the discrete
+//! Reynolds: find p with p ≥ 0, r = A p − b ≥ 0, p·r = 0 (cell by cell; b includes the ends'
+//! source d_k t_j p_a, assemble.rs), the discrete
 //! Swift–Stieber condition (the variational form of Christopherson's p ≥ 0 problem). A is a
 //! symmetric M-matrix, so the primal–dual active-set method (Hintermüller, Ito & Kunisch, SIAM
 //! J. Optim. 13 (2002) 865–888, which is a semi-smooth Newton method on min(p, r) = 0) converges
@@ -21,18 +22,31 @@ pub(super) struct Workspace {
     pub solver: Separable,
     /// A·p in cell order.
     pub ax: Vec<f64>,
-    /// Per column: β_k + supply_k p_supply (the source is w_j times this).
+    /// Per column: β_k + supply_k p_supply (the source is w_j times this) and d_k p_a (the
+    /// ends' source is t_j times this; empty when p_a = 0).
     pub source: Vec<f64>,
+    pub ends: Vec<f64>,
     /// Cells leaving the cavitated set in this active-set step.
     reopened: Vec<usize>,
 }
 
 impl Workspace {
-    /// The per-column source of `coef` (see `Columns::column_source`).
+    /// The per-column source of `coef` (see `Columns::column_source` and `end_source`).
     fn fill_source(&mut self, coef: &Columns) {
+        let n = coef.beta.len();
         self.source.clear();
-        self.source
-            .extend((0..coef.beta.len()).map(|k| coef.column_source(k)));
+        self.source.extend((0..n).map(|k| coef.column_source(k)));
+        self.ends.clear();
+        if coef.ambient_pa != 0.0 {
+            self.ends.extend((0..n).map(|k| coef.end_source(k)));
+        }
+    }
+
+    /// b_kj of the source of `fill_source`.
+    #[inline]
+    fn cell_source(&self, axial: &AxialMesh, k: usize, j: usize) -> f64 {
+        let end = self.ends.get(k).map_or(0.0, |e| axial.row_sum[j] * e);
+        axial.weight[j] * self.source[k] + end
     }
 
     /// Solves A p = b (the source of `fill_source`) on the free cells, p = 0 on the cavitated
@@ -48,7 +62,11 @@ impl Workspace {
     ) -> Result<(), FilmError> {
         self.solver
             .prepare(coef, modes, cavitated, new_coefficients)?;
-        self.solver.solve(modes, Rhs::Source(&self.source), p);
+        let rhs = Rhs::Source {
+            weighted: &self.source,
+            ends: &self.ends,
+        };
+        self.solver.solve(modes, rhs, p);
         Ok(())
     }
 }
@@ -137,9 +155,10 @@ pub(super) fn solve_reynolds(
     // step from a poor warm start.
     let max_solves = cells + 10;
     ws.fill_source(coef);
-    // max |b| over cells (w_j ≥ 0).
-    let w_max = axial.weight.iter().fold(0.0_f64, |a, &w| a.max(w));
-    let b_scale = w_max * ws.source.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    // max |b| over cells.
+    let b_scale = (0..n).fold(0.0_f64, |a, k| {
+        (0..m).fold(a, |a, j| a.max(ws.cell_source(axial, k, j).abs()))
+    });
     let mut worst = f64::INFINITY;
     for solve in 1..=max_solves {
         ws.solve_on_set(coef, modes, cavitated, solve == 1, p)?;
@@ -148,7 +167,8 @@ pub(super) fn solve_reynolds(
         worst = 0.0;
         // Cavitated cells come back where r = A p − b < 0: on the partly cavitated columns r is
         // the solver's capacitance load; on a wholly cavitated column (p = 0 in it) only the θ
-        // neighbours contribute, r_kj = −w_j (g_k p_k+1,j + g_k−1 p_k−1,j + source_k).
+        // neighbours and the source contribute,
+        // r_kj = −w_j (g_k p_k+1,j + g_k−1 p_k−1,j + source_k) − t_j d_k p_a.
         let partial = ws.solver.partial_cells();
         let residuals = ws.solver.residuals();
         let threshold = -tolerance * b_scale;
@@ -163,9 +183,10 @@ pub(super) fn solve_reynolds(
             let prev = if k == 0 { n - 1 } else { k - 1 };
             let next = if k + 1 == n { 0 } else { k + 1 };
             let (g_next, g_prev, source) = (coef.g[k], coef.g[prev], ws.source[k]);
+            let end = ws.ends.get(k).copied().unwrap_or(0.0);
             let (p_next, p_prev) = (&p[next * m..(next + 1) * m], &p[prev * m..(prev + 1) * m]);
             for (j, ((w, pn), pp)) in axial.weight.iter().zip(p_next).zip(p_prev).enumerate() {
-                let r = -w * (g_next * pn + g_prev * pp + source);
+                let r = -w * (g_next * pn + g_prev * pp + source) - axial.row_sum[j] * end;
                 if r < threshold && !is_locked(cell(k, j, m)) {
                     worst = worst.max(-r / b_scale);
                     ws.reopened.push(cell(k, j, m));

@@ -72,10 +72,14 @@ pub(super) struct State<'a> {
 /// (e × F)/2. So the torque of the film on the journal is
 ///   T = −μωR³L·2π/√(c² − |e|²) − (e_x F_y − e_y F_x)/2.
 /// Power loss: the viscous dissipation of the same profile, ∫∫[μω²R²/h + h³|∇p|²/(12μ)] dA
-/// = μω²R³L·2π/√(c² − |e|²) + R/(12μ)·pᵀA p (the discrete Dirichlet energy), ≥ 0 by
-/// construction; for the complementarity solution it equals −Tω − F·v (energy balance; a
-/// supply at a pressure above zero adds the work it does, and its grooves' own dissipation
-/// is not counted).
+/// = μω²R³L·2π/√(c² − |e|²) + R/(12μ)·pᵀA p (the discrete Dirichlet energy, its wall links
+/// taken as d t (p − p_a)²), ≥ 0 by construction; for the complementarity solution it equals
+/// −Tω − F·v − p_a Q_side (energy balance: the oil leaving through the ends does the work
+/// p_a Q_side against the ambient pressure; a supply at a pressure above zero adds the work it
+/// does, and its grooves' own dissipation is not counted).
+///
+/// Pressures are gauge above the cavitation pressure: p_max and the positive zone are those of
+/// the field as solved, which with the ends at p_a > 0 includes p_a where the film is full.
 pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput {
     let g = state.geometry;
     let (r, l, c, mu) = (g.radius_m(), g.length_m, g.clearance_m, g.viscosity_pa_s);
@@ -142,7 +146,7 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
                     .zip(&state.axial.weight)
                     .map(|(p, w)| p * w)
                     .sum();
-                weighted * coef.column_source(k)
+                weighted * coef.column_source(k) + end_sum(state.axial, column) * coef.end_source(k)
             })
             .sum::<f64>()
     } else {
@@ -151,8 +155,9 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
         p.iter().zip(ax.iter()).map(|(a, b)| a * b).sum::<f64>()
     };
     // pᵀ A_full p = 2 pᵀ A_folded p.
-    let energy: f64 =
-        2.0 * (quadratic + supply::energy_correction(state.supply, state.coef, state.axial, p));
+    let corrections = supply::energy_correction(state.supply, state.coef, state.axial, p)
+        + end_energy_correction(state.coef, state.axial, p);
+    let energy: f64 = 2.0 * (quadratic + corrections);
     let power_loss_w = couette * state.omega + r / (12.0 * mu) * energy.max(0.0);
 
     FilmOutput {
@@ -171,6 +176,25 @@ pub(super) fn outputs(state: &State, p: &[f64], ax: &mut Vec<f64>) -> FilmOutput
         film_volume_m3: 0.0,
         cavitated_area_fraction: 0.0,
     }
+}
+
+/// Σ_j t_j p_j of one column (t the axial row sums: the pressure at the wall conductance).
+fn end_sum(axial: &AxialMesh, column: &[f64]) -> f64 {
+    column.iter().zip(&axial.row_sum).map(|(p, t)| p * t).sum()
+}
+
+/// What pᵀA p needs with the ends at p_a: a wall link carries d t (p − p_a)², not the d t p²
+/// that A holds, so add d t (p_a² − 2 p p_a) (0 when p_a = 0).
+fn end_energy_correction(coef: &Columns, axial: &AxialMesh, p: &[f64]) -> f64 {
+    let p_a = coef.ambient_pa;
+    if p_a == 0.0 {
+        return 0.0;
+    }
+    let t_sum: f64 = axial.row_sum.iter().sum();
+    p.chunks_exact(axial.m)
+        .zip(&coef.d)
+        .map(|(column, d)| d * p_a * (p_a * t_sum - 2.0 * end_sum(axial, column)))
+        .sum()
 }
 
 /// How much oil the clearance holds and how much of it is cavitated.

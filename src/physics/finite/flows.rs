@@ -3,8 +3,10 @@
 //! Both are sums of the discrete operator's own face fluxes, so they balance its equations
 //! exactly. In the units of A p (a volume flow times 12μ/R), over the folded half:
 //!
-//! * side: Σ_k d_k Σ_j t_j p_kj, where t_j are the row sums of the folded axial operator
-//!   (zero but for the end row, whose wall conductance carries the flow through z = ±L/2);
+//! * side: Σ_k d_k Σ_j t_j (p_kj − p_a), where t_j are the row sums of the folded axial
+//!   operator (zero but for the end row, whose wall conductance carries the flow through
+//!   z = ±L/2) and p_a the ambient pressure at the ends: oil leaves where p > p_a and enters
+//!   through the ends where p < p_a (a cavitated cell next to an end at p_a > 0 draws oil);
 //! * supply: the pressure flow through the cut links, Σ w_j s_k (p_supply − p_kj); plus the
 //!   Couette flow the prescribed columns pass on, 6μωΔz Σ w_j (h at their downstream face −
 //!   h upstream); plus what the cavitated cells hand back. With the Reynolds condition p = 0
@@ -46,6 +48,7 @@ pub(super) fn flows(
     let (n, m) = (mesh.n, axial.m);
     // Folded half → whole film, and A units → m³/s.
     let scale = 2.0 * frame.radius_m / (12.0 * frame.viscosity_pa_s);
+    let ambient = coef.ambient_pa;
     let side: f64 = p
         .chunks_exact(m)
         .zip(&coef.d)
@@ -53,7 +56,7 @@ pub(super) fn flows(
             d * column
                 .iter()
                 .zip(&axial.row_sum)
-                .map(|(p, t)| p * t)
+                .map(|(p, t)| (p - ambient) * t)
                 .sum::<f64>()
         })
         .sum();

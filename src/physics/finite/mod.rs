@@ -213,6 +213,7 @@ impl Finite {
             v_t: -dir.sin_phi * v.x + dir.cos_phi * v.y,
             omega: kinematics.omega_rad_s,
             circumferential_flow: self.options.circumferential_flow,
+            ambient_pa: self.options.ambient_pressure_pa,
         };
         Ok((dir, frame))
     }

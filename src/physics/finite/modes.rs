@@ -22,6 +22,9 @@ pub(super) struct AxialModes {
     pub eigenvalue: Vec<f64>,
     /// φ_lᵀ W 1: the weight of mode l in a right-hand side or force weight w_j · (column value).
     pub load: Vec<f64>,
+    /// φ_lᵀ t, t the row sums of the folded axial operator: the weight of mode l in the end
+    /// source t_j · (column value).
+    pub end_load: Vec<f64>,
 }
 
 impl AxialModes {
@@ -45,6 +48,7 @@ impl AxialModes {
         let mut mode_shape = vec![0.0; m * m];
         let mut eigenvalue = vec![0.0; m];
         let mut load = vec![0.0; m];
+        let mut end_load = vec![0.0; m];
         for (l, &source) in order.iter().enumerate() {
             eigenvalue[l] = eigen.eigenvalues[source];
             for j in 0..m {
@@ -52,6 +56,7 @@ impl AxialModes {
                 shape[j * m + l] = phi;
                 mode_shape[l * m + j] = phi;
                 load[l] += phi * axial.weight[j];
+                end_load[l] += phi * axial.row_sum[j];
             }
         }
         Self {
@@ -60,6 +65,7 @@ impl AxialModes {
             mode_shape,
             eigenvalue,
             load,
+            end_load,
         }
     }
 

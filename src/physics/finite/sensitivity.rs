@@ -1,6 +1,7 @@
 //! Derivatives of the discrete force, by the adjoint of the discrete solution.
 //!
-//! With the cavitated set held fixed the free cells satisfy A p = b, so along any direction x
+//! With the cavitated set held fixed the free cells satisfy A p = b (b including the ends'
+//! source d_k t_j p_a, which moves with d_k), so along any direction x
 //! dp/dx = A⁻¹ (db/dx − dA/dx · p) on the free cells (0 on the cavitated ones). The force is
 //! F_i = g_iᵀ p, with weights g_i that move only with a graded mesh, and A is symmetric, so
 //!
@@ -103,10 +104,11 @@ impl Adjoint {
             .zip(self.lambda[1].chunks_exact(m))
             .enumerate()
         {
-            // db − dA p on column k (assemble::source, column by column).
-            let db = dcoef.column_source(k);
+            // db − dA p on column k (assemble::source, column by column; the ends' source
+            // d_k t_j p_a moves with d_k, i.e. with h³ at the cell centre).
+            let (db, db_end) = (dcoef.column_source(k), dcoef.end_source(k));
             for j in 0..m {
-                let rhs = axial.weight[j] * db - ax[j];
+                let rhs = axial.weight[j] * db + axial.row_sum[j] * db_end - ax[j];
                 d[0] += radial[j] * rhs;
                 d[1] += tangential[j] * rhs;
             }

@@ -27,9 +27,12 @@ const REMOVED: usize = usize::MAX;
 pub(super) enum Rhs<'a> {
     /// b_kj = w_j · column[k] (the Reynolds source and the force weights have this form).
     Separable(&'a [f64]),
-    /// Separable, and the same on every call until the chains are refactored (the source
-    /// during one active-set solve): its chain solution B⁻¹ b is kept and reused.
-    Source(&'a [f64]),
+    /// b_kj = w_j · weighted[k] + t_j · ends[k] (t the axial row sums, nonzero only in the
+    /// end row: the Reynolds and supply source plus the ends' ambient pressure; `ends` empty
+    /// for none), the same on every call until the chains are refactored (the source during
+    /// one active-set solve): its chain solution B⁻¹ b is kept and reused. Both parts are
+    /// separable, so in mode space the load is Φᵀw · weighted[k] + Φᵀt · ends[k].
+    Source { weighted: &'a [f64], ends: &'a [f64] },
     /// Any b, given on every cell (values on cavitated cells are ignored).
     Cells(&'a [f64]),
 }
@@ -457,18 +460,29 @@ impl Separable {
         let mut q = std::mem::take(&mut self.q);
         q.resize(len * m, 0.0);
         match (rhs, self.source_kept) {
-            (Rhs::Source(_), true) => q.copy_from_slice(&self.source_solution),
-            (Rhs::Separable(column) | Rhs::Source(column), _) => {
+            (Rhs::Source { .. }, true) => q.copy_from_slice(&self.source_solution),
+            (Rhs::Separable(column), _) => {
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
                     for (x, load) in row.iter_mut().zip(&modes.load) {
                         *x = load * column[k];
                     }
                 }
                 self.solve_chains(&mut q);
-                if let Rhs::Source(_) = rhs {
-                    self.source_solution.clone_from(&q);
-                    self.source_kept = true;
+            }
+            (Rhs::Source { weighted, ends }, false) => {
+                for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
+                    for (x, load) in row.iter_mut().zip(&modes.load) {
+                        *x = load * weighted[k];
+                    }
+                    if let Some(&end) = ends.get(k).filter(|&&end| end != 0.0) {
+                        for (x, load) in row.iter_mut().zip(&modes.end_load) {
+                            *x += load * end;
+                        }
+                    }
                 }
+                self.solve_chains(&mut q);
+                self.source_solution.clone_from(&q);
+                self.source_kept = true;
             }
             (Rhs::Cells(b), _) => {
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
@@ -631,6 +645,7 @@ mod tests {
             v_t: -0.01,
             omega: 300.0,
             circumferential_flow: true,
+            ambient_pa: 0.0,
         };
         let mut coef = Columns::default();
         coef.fill(&theta, &axial, &frame);

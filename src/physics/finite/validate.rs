@@ -83,15 +83,6 @@ impl FiniteOptions {
                 "must be finite and >= 0 (gauge)",
             ));
         }
-        if self.ambient_pressure_pa != 0.0 && self.cavitation != Cavitation::MassConserving {
-            // The Reynolds and clip solvers (and the short-bearing closed forms) hold the ends
-            // at the cavitation pressure: a nonzero value would be ignored, not modelled.
-            return Err(invalid(
-                "ambient_pressure",
-                self.ambient_pressure_pa,
-                "other than 0 needs model = finite with cavitation = mass_conserving",
-            ));
-        }
         if !(0.0..=1.0).contains(&self.initial_fill) {
             return Err(invalid(
                 "initial_fill",
