@@ -140,12 +140,13 @@ pub(crate) fn bearing_parameters(t: &Table, s: &Snap) -> Option<bool> {
     let (groove_angle, groove_width) = (s.real(t, "groove_angle"), s.real(t, "groove_width"));
     let (ambient_pa, initial_fill) = (s.real(t, "ambient_pressure"), s.real(t, "initial_fill"));
     // The mass-conserving film (cavitation 3) needs the finite model; only it takes an ambient
-    // pressure other than 0; the initial fill is checked whatever the options.
+    // pressure other than 0 (with every cavitation option); the initial fill is checked
+    // whatever the options.
     let film_valid = within(cavitation as f64, 1.0, 3.0)
         && (cavitation != 3 || model == 4)
         && ambient_pa.is_finite()
         && ambient_pa >= 0.0
-        && (ambient_pa == 0.0 || cavitation == 3)
+        && (ambient_pa == 0.0 || model == 4)
         && within(initial_fill, 0.0, 1.0);
     // Every supply parameter is checked whichever supply is selected.
     let supply_valid = within(supply as f64, 1.0, 3.0)

@@ -229,7 +229,11 @@ impl Finite {
         let m = self.inner.axial.m;
         let mass_conserving = self.has_film_state();
         if !self.warm && self.options.cavitation != Cavitation::Clip {
-            short_bearing_guess(&self.inner.coef, m, &mut self.inner.cavitated);
+            short_bearing_guess(
+                &self.inner.coef,
+                &self.inner.modes,
+                &mut self.inner.cavitated,
+            );
         }
         self.inner.locked.clear();
         let content = mass_conserving.then(|| self.content_or_initial(kinematics.eccentricity_m));
@@ -369,11 +373,33 @@ impl Finite {
     }
 }
 
-/// The cold start of the active-set method: the short-bearing cavitated set, the columns with
-/// no converging source (β ≤ 0); far closer than the unconstrained solution's, so fewer steps.
-fn short_bearing_guess(coef: &Columns, m: usize, cavitated: &mut [bool]) {
-    for (c, flag) in cavitated.iter_mut().enumerate() {
-        *flag = coef.beta[c / m] <= 0.0;
+/// The cold start of the active-set method: the short-bearing cavitated set, far closer than
+/// the unconstrained solution's, so fewer steps. Without θ flow column k solves
+/// d_k T p = w β_k + d_k t p_a, i.e. p = p_a + (β_k/d_k) T⁻¹w (T 1 = t), and T⁻¹w =
+/// Σ_l φ_l (φ_lᵀ w)/λ_l ≥ 0: the cells where that is ≤ 0. With the ends at 0 these are the
+/// columns with no converging source (β ≤ 0); with p_a > 0 the cavity guessed stays clear of
+/// the ends, which would otherwise all reopen at the first step.
+fn short_bearing_guess(coef: &Columns, modes: &AxialModes, cavitated: &mut [bool]) {
+    let m = modes.m;
+    if coef.ambient_pa == 0.0 {
+        for (c, flag) in cavitated.iter_mut().enumerate() {
+            *flag = coef.beta[c / m] <= 0.0;
+        }
+        return;
+    }
+    let profile: Vec<f64> = (0..m)
+        .map(|j| {
+            let row = modes.row(j);
+            (0..m)
+                .map(|l| row[l] * modes.load[l] / modes.eigenvalue[l])
+                .sum()
+        })
+        .collect();
+    for (k, column) in cavitated.chunks_exact_mut(m).enumerate() {
+        let (beta, d) = (coef.beta[k], coef.d[k]);
+        for (flag, u) in column.iter_mut().zip(&profile) {
+            *flag = d > 0.0 && coef.ambient_pa * d + beta * u <= 0.0;
+        }
     }
 }
 

@@ -69,7 +69,7 @@ impl Finite {
         problem.ambient_pa = 0.0;
         let m = inner.axial.m;
         let mut cavitated = vec![false; inner.pressure.len()];
-        short_bearing_guess(&problem, m, &mut cavitated);
+        short_bearing_guess(&problem, &inner.modes, &mut cavitated);
         free_supplied_cells(&inner.supply, m, &mut cavitated);
         let mut p = vec![0.0; inner.pressure.len()];
         match self.options.cavitation {

@@ -32,7 +32,10 @@ pub(super) enum Rhs<'a> {
     /// for none), the same on every call until the chains are refactored (the source during
     /// one active-set solve): its chain solution B⁻¹ b is kept and reused. Both parts are
     /// separable, so in mode space the load is Φᵀw · weighted[k] + Φᵀt · ends[k].
-    Source { weighted: &'a [f64], ends: &'a [f64] },
+    Source {
+        weighted: &'a [f64],
+        ends: &'a [f64],
+    },
     /// Any b, given on every cell (values on cavitated cells are ignored).
     Cells(&'a [f64]),
 }
