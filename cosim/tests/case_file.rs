@@ -358,10 +358,22 @@ fn combinations_that_cannot_run_are_refused() {
         ],
     );
     assert!(monolithic_film.is_ok(), "{:?}", monolithic_film.err());
-    // ... while the other films hold the ends at the cavitation pressure.
+    // Every finite film holds its ends at ambient_pressure ...
+    for cavitation in ["reynolds", "clip"] {
+        let open_ends = parse(
+            &paper(),
+            &[
+                "bearing.model=finite",
+                &format!("bearing.cavitation={cavitation}"),
+                "bearing.ambient_pressure=1e5",
+            ],
+        );
+        assert!(open_ends.is_ok(), "{:?}", open_ends.err());
+    }
+    // ... while the short-bearing models hold them at the cavitation pressure.
     assert_mentions(
-        &error(&["bearing.model=finite", "bearing.ambient_pressure=1e5"]),
-        &["bearing.ambient_pressure", "100000", "mass_conserving"],
+        &error(&["bearing.model=gumbel", "bearing.ambient_pressure=1e5"]),
+        &["bearing.ambient_pressure", "100000", "model = finite"],
     );
     let both = format!("{}\nend_time = 0.1\n", paper());
     assert_mentions(

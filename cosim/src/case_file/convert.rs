@@ -152,6 +152,16 @@ impl BearingTable {
         }
         if let Some(p) = b.ambient_pressure_pa {
             case.finite.ambient_pressure_pa = p;
+            // Every finite film holds its ends at it; the short-bearing closed forms hold them
+            // at the cavitation pressure (the FMU refuses the combination too).
+            if p != 0.0 && case.model != ModelChoice::Finite {
+                return Err(CaseError::range(
+                    "bearing.ambient_pressure",
+                    p,
+                    "other than 0 needs model = finite (the short-bearing models hold the ends \
+                     at the cavitation pressure)",
+                ));
+            }
         }
         if let Some(fill) = b.initial_fill {
             case.finite.initial_fill = fill;

@@ -37,7 +37,7 @@ mu = 0.0117              # dynamic viscosity [Pa s]
 # groove_count = 2       # supply = axial_grooves: 1..=8
 # groove_angle = 0.0     # first groove's centre, counter-clockwise from +X [rad]
 # groove_width = 0.3490658503988659  # each groove's width [rad], < 2 pi / groove_count
-# ambient_pressure = 0.0 # mass_conserving: gauge pressure at the ends [Pa] (newer FMUs)
+# ambient_pressure = 0.0 # finite model: gauge pressure at the ends [Pa] (newer FMUs)
 # initial_fill = 1.0     # mass_conserving: film fraction at the start, 0 ... 1 (newer FMUs)
 
 [mechanism]

@@ -187,8 +187,13 @@ impl Case {
             item("mesh", mesh),
             real("accuracy", self.finite.accuracy),
         ];
-        if self.finite.cavitation == Cavitation::MassConserving {
+        // Only when it matters, so that older FMUs without these variables still run the
+        // other cases.
+        let mass_conserving = self.finite.cavitation == Cavitation::MassConserving;
+        if mass_conserving || self.finite.ambient_pressure_pa != 0.0 {
             bearing.push(real("ambient_pressure", self.finite.ambient_pressure_pa));
+        }
+        if mass_conserving {
             bearing.push(real("initial_fill", self.finite.initial_fill));
         }
         // The oil supply, so that a co-simulated case sees the film a monolithic one does.

@@ -315,7 +315,7 @@ pub const VARIABLES: &[Variable] = &[
         AMBIENT_PRESSURE,
         Some(&PA),
         0.0,
-        "Finite model with cavitation = mass_conserving: gauge pressure at both ends of the bearing, >= 0 (about 1e5 for ends open to the atmosphere), where oil enters as the film draws it; it sets the film content and the flows exactly, while the force, K and C are those of the current cavity with the ends at 0 (an error of order ambient_pressure / p_max); must be 0 with every other option, which hold the ends at the cavitation pressure",
+        "Finite model, every cavitation option: pressure at both ends of the bearing, gauge above the cavitation pressure, >= 0 (0: ends at the cavitation pressure; about 1e5 for ends open to the atmosphere); the force, p_max, the flows, K and C (and the mass-conserving film content) are computed with the ends at this pressure, and oil enters through the ends where the film is below it; must be 0 with the short-bearing models, which hold the ends at the cavitation pressure",
     )
     .real_range(Some(0.0), None),
     real_parameter(
