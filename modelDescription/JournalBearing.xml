@@ -159,7 +159,7 @@
       <Real unit="rad" min="2.2250738585072014e-308" start="0.3490658503988659"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="ambient_pressure" valueReference="18" description="Finite model with cavitation = mass_conserving: gauge pressure at both ends of the bearing, &gt;= 0 (about 1e5 for ends open to the atmosphere), where oil enters as the film draws it; it sets the film content and the flows exactly, while the force, K and C are those of the current cavity with the ends at 0 (an error of order ambient_pressure / p_max); must be 0 with every other option, which hold the ends at the cavitation pressure" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ambient_pressure" valueReference="18" description="Finite model, every cavitation option: pressure at both ends of the bearing, gauge above the cavitation pressure, &gt;= 0 (0: ends at the cavitation pressure; about 1e5 for ends open to the atmosphere); the force, p_max, the flows, K and C (and the mass-conserving film content) are computed with the ends at this pressure, and oil enters through the ends where the film is below it; must be 0 with the short-bearing models, which hold the ends at the cavitation pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->

@@ -264,7 +264,8 @@ fn journal_bearing_refuses_bad_supply_parameters() {
 
 /// The mass-conserving options: ambient_pressure >= 0 and finite, initial_fill in [0, 1]
 /// (checked whatever model is selected), and cavitation = mass_conserving only with the
-/// finite model, whose cells carry the film content the short-bearing closed forms have not.
+/// finite model, whose cells carry the film content the short-bearing closed forms have not;
+/// ambient_pressure other than 0 with every finite cavitation option, not with the others.
 #[test]
 fn journal_bearing_refuses_bad_mass_conserving_parameters() {
     let [bearing, _] = raw_fmus();
@@ -301,6 +302,25 @@ fn journal_bearing_refuses_bad_mass_conserving_parameters() {
                 ("ambient_pressure", Real(1e5)),
                 ("initial_fill", Real(fill)),
             ],
+        );
+    }
+    // Every cavitation option of the finite model holds the ends at ambient_pressure; the
+    // short-bearing models hold them at the cavitation pressure and refuse another value.
+    for cavitation in 1..=3 {
+        assert_accepted(
+            &bearing,
+            &[
+                ("model", Int(4)),
+                ("cavitation", Int(cavitation)),
+                ("ambient_pressure", Real(1e5)),
+            ],
+        );
+    }
+    for model in 1..=3 {
+        assert_refused(
+            &bearing,
+            &[("model", Int(model)), ("ambient_pressure", Real(1e5))],
+            "other than 0 needs model = finite",
         );
     }
 }
