@@ -142,42 +142,40 @@ fn cavitated_film_with_open_ends_converges() {
     let g = BearingGeometry::paper(0.5);
     // (ε = 0.9 behaves alike: orders 4.2, 2.3, the ends' effect 2.2 % at 160 cells, but
     // costs minutes at 160 cells.)
-    for eps in [0.6] {
-        let k = at(&g, eps, std::f64::consts::FRAC_PI_2, [0.0, 0.0], 250.0);
-        let force =
-            |n: usize, ambient: f64| solve(g, uniform(n, Cavitation::Reynolds, ambient), &k).0;
-        // Coarser than finite_physics.rs: with p_a > 0 the cavity does not reach the ends, so
-        // every cavitated cell is in the separable solver's capacitance set (cost ~ |P|³).
-        let meshes = [20, 40, 80, 160];
-        let f: Vec<Vector2<f64>> = meshes
-            .iter()
-            .map(|&n| force(n, ATMOSPHERE).force_n)
-            .collect();
-        let f0: Vec<Vector2<f64>> = meshes.iter().map(|&n| force(n, 0.0).force_n).collect();
-        let d: Vec<f64> = (0..3)
-            .map(|i| (f[i] - f[i + 1]).norm() / f[3].norm())
-            .collect();
-        let order = [(d[0] / d[1]).log2(), (d[1] / d[2]).log2()];
-        let change = (f[3] - f0[3]).norm() / f0[3].norm();
-        println!(
-            "eps {eps}: |F(1e5)| = {:.5?} N, |F(0)| = {:.5?} N, relative differences {d:.3?}, \
-             orders {order:.2?}, |F(1e5) - F(0)|/|F(0)| at 160: {change:.3e}",
-            f.iter().map(|v| v.norm()).collect::<Vec<_>>(),
-            f0.iter().map(|v| v.norm()).collect::<Vec<_>>(),
-        );
-        assert!(d[1] < d[0] && d[2] < d[1], "{d:?}");
-        assert!(order.iter().all(|&o| o > 0.9), "{order:?}");
-        assert!(d[2] < 2e-3, "{d:?}");
-        // The change is far above the discretisation error of either force.
-        assert!(change > 10.0 * d[2], "{change}");
-        for cavitation in [Cavitation::Reynolds, Cavitation::MassConserving] {
-            let mut model = Finite::new(g, options(cavitation, ATMOSPHERE)).unwrap();
-            let out = model.evaluate(&k).unwrap();
-            assert!(out.cavitated_area_fraction > 0.0 || cavitation == Cavitation::MassConserving);
-            let violation = model.complementarity_violation().unwrap();
-            println!("eps {eps} {cavitation:?}: complementarity violation {violation:.2e}");
-            assert!(violation < 1e-9, "eps {eps}: violation {violation:e}");
-        }
+    let eps = 0.6;
+    let k = at(&g, eps, std::f64::consts::FRAC_PI_2, [0.0, 0.0], 250.0);
+    let force = |n: usize, ambient: f64| solve(g, uniform(n, Cavitation::Reynolds, ambient), &k).0;
+    // Coarser than finite_physics.rs: with p_a > 0 the cavity does not reach the ends, so
+    // every cavitated cell is in the separable solver's capacitance set (cost ~ |P|³).
+    let meshes = [20, 40, 80, 160];
+    let f: Vec<Vector2<f64>> = meshes
+        .iter()
+        .map(|&n| force(n, ATMOSPHERE).force_n)
+        .collect();
+    let f0: Vec<Vector2<f64>> = meshes.iter().map(|&n| force(n, 0.0).force_n).collect();
+    let d: Vec<f64> = (0..3)
+        .map(|i| (f[i] - f[i + 1]).norm() / f[3].norm())
+        .collect();
+    let order = [(d[0] / d[1]).log2(), (d[1] / d[2]).log2()];
+    let change = (f[3] - f0[3]).norm() / f0[3].norm();
+    println!(
+        "eps {eps}: |F(1e5)| = {:.5?} N, |F(0)| = {:.5?} N, relative differences {d:.3?}, \
+         orders {order:.2?}, |F(1e5) - F(0)|/|F(0)| at 160: {change:.3e}",
+        f.iter().map(|v| v.norm()).collect::<Vec<_>>(),
+        f0.iter().map(|v| v.norm()).collect::<Vec<_>>(),
+    );
+    assert!(d[1] < d[0] && d[2] < d[1], "{d:?}");
+    assert!(order.iter().all(|&o| o > 0.9), "{order:?}");
+    assert!(d[2] < 2e-3, "{d:?}");
+    // The change is far above the discretisation error of either force.
+    assert!(change > 10.0 * d[2], "{change}");
+    for cavitation in [Cavitation::Reynolds, Cavitation::MassConserving] {
+        let mut model = Finite::new(g, options(cavitation, ATMOSPHERE)).unwrap();
+        let out = model.evaluate(&k).unwrap();
+        assert!(out.cavitated_area_fraction > 0.0 || cavitation == Cavitation::MassConserving);
+        let violation = model.complementarity_violation().unwrap();
+        println!("eps {eps} {cavitation:?}: complementarity violation {violation:.2e}");
+        assert!(violation < 1e-9, "eps {eps}: violation {violation:e}");
     }
 }
 
