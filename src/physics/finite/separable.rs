@@ -723,6 +723,48 @@ mod tests {
         sets
     }
 
+    /// The source with the ends at p_a (b = w_j column_k + t_j d_k p_a, `Rhs::Source`)
+    /// against the envelope Cholesky of the assembled free system with that b cell by cell,
+    /// on every kind of cavitated set, its residuals A p − b on the partial cells included.
+    #[test]
+    fn the_ends_source_matches_the_assembled_cholesky() {
+        for (n, n_z, grooves) in [(16, 8, false), (40, 17, true)] {
+            let (mut coef, axial) = system(n, n_z, grooves);
+            coef.ambient_pa = 1e5;
+            let modes = AxialModes::new(&axial);
+            let m = axial.m;
+            let weighted: Vec<f64> = (0..n).map(|k| coef.column_source(k)).collect();
+            let ends: Vec<f64> = (0..n).map(|k| coef.end_source(k)).collect();
+            let b: Vec<f64> = (0..n * m).map(|c| source(&coef, &axial, c)).collect();
+            let b_scale = b.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            let mut solver = Separable::default();
+            for (i, cavitated) in cavitated_sets(n, m).iter().enumerate() {
+                solver.prepare(&coef, &modes, cavitated, i == 0).unwrap();
+                let expected = reference_solve(&coef, &axial, cavitated, &b);
+                let scale = expected.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                let mut p = vec![f64::NAN; n * m];
+                let rhs = Rhs::Source {
+                    weighted: &weighted,
+                    ends: &ends,
+                };
+                solver.solve(&modes, rhs, &mut p);
+                for c in 0..n * m {
+                    assert!(
+                        (p[c] - expected[c]).abs() <= 1e-10 * scale,
+                        "n {n} set {i} cell {c}: {} vs {}",
+                        p[c],
+                        expected[c]
+                    );
+                }
+                let mut ap = vec![0.0; n * m];
+                apply(&coef, &axial, &p, &mut ap);
+                for (r, &c) in solver.residuals().iter().zip(solver.partial_cells()) {
+                    assert!((r - (ap[c] - b[c])).abs() <= 1e-8 * b_scale);
+                }
+            }
+        }
+    }
+
     /// Against a second method (envelope Cholesky of the assembled free system): the same p
     /// to rounding, and the returned residuals are A p − b on the partial cells, also where
     /// the solver reuses its factorisation from the set before.
