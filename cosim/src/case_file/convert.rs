@@ -152,16 +152,6 @@ impl BearingTable {
         }
         if let Some(p) = b.ambient_pressure_pa {
             case.finite.ambient_pressure_pa = p;
-            // Every finite film holds its ends at it; the short-bearing closed forms hold them
-            // at the cavitation pressure (the FMU refuses the combination too).
-            if p != 0.0 && case.model != ModelChoice::Finite {
-                return Err(CaseError::range(
-                    "bearing.ambient_pressure",
-                    p,
-                    "other than 0 needs model = finite (the short-bearing models hold the ends \
-                     at the cavitation pressure)",
-                ));
-            }
         }
         if let Some(fill) = b.initial_fill {
             case.finite.initial_fill = fill;
@@ -169,6 +159,17 @@ impl BearingTable {
         case.finite
             .validate()
             .map_err(|e| film_error("bearing", e))?;
+        // Every finite film holds its ends at ambient_pressure; the short-bearing closed forms
+        // hold them at the cavitation pressure (the FMU refuses the combination too).
+        let ambient_pa = case.finite.ambient_pressure_pa;
+        if ambient_pa != 0.0 && case.model != ModelChoice::Finite {
+            return Err(CaseError::range(
+                "bearing.ambient_pressure",
+                ambient_pa,
+                "other than 0 needs model = finite (the short-bearing models hold the ends at \
+                 the cavitation pressure)",
+            ));
+        }
         Ok(())
     }
 }
