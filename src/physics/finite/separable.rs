@@ -27,9 +27,15 @@ const REMOVED: usize = usize::MAX;
 pub(super) enum Rhs<'a> {
     /// b_kj = w_j · column[k] (the Reynolds source and the force weights have this form).
     Separable(&'a [f64]),
-    /// Separable, and the same on every call until the chains are refactored (the source
-    /// during one active-set solve): its chain solution B⁻¹ b is kept and reused.
-    Source(&'a [f64]),
+    /// b_kj = w_j · weighted[k] + t_j · ends[k] (t the axial row sums, nonzero only in the
+    /// end row: the Reynolds and supply source plus the ends' ambient pressure; `ends` empty
+    /// for none), the same on every call until the chains are refactored (the source during
+    /// one active-set solve): its chain solution B⁻¹ b is kept and reused. Both parts are
+    /// separable, so in mode space the load is Φᵀw · weighted[k] + Φᵀt · ends[k].
+    Source {
+        weighted: &'a [f64],
+        ends: &'a [f64],
+    },
     /// Any b, given on every cell (values on cavitated cells are ignored).
     Cells(&'a [f64]),
 }
@@ -457,18 +463,29 @@ impl Separable {
         let mut q = std::mem::take(&mut self.q);
         q.resize(len * m, 0.0);
         match (rhs, self.source_kept) {
-            (Rhs::Source(_), true) => q.copy_from_slice(&self.source_solution),
-            (Rhs::Separable(column) | Rhs::Source(column), _) => {
+            (Rhs::Source { .. }, true) => q.copy_from_slice(&self.source_solution),
+            (Rhs::Separable(column), _) => {
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
                     for (x, load) in row.iter_mut().zip(&modes.load) {
                         *x = load * column[k];
                     }
                 }
                 self.solve_chains(&mut q);
-                if let Rhs::Source(_) = rhs {
-                    self.source_solution.clone_from(&q);
-                    self.source_kept = true;
+            }
+            (Rhs::Source { weighted, ends }, false) => {
+                for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
+                    for (x, load) in row.iter_mut().zip(&modes.load) {
+                        *x = load * weighted[k];
+                    }
+                    if let Some(&end) = ends.get(k).filter(|&&end| end != 0.0) {
+                        for (x, load) in row.iter_mut().zip(&modes.end_load) {
+                            *x += load * end;
+                        }
+                    }
                 }
+                self.solve_chains(&mut q);
+                self.source_solution.clone_from(&q);
+                self.source_kept = true;
             }
             (Rhs::Cells(b), _) => {
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
@@ -635,6 +652,7 @@ mod tests {
             v_t: -0.01,
             omega: 300.0,
             circumferential_flow: true,
+            ambient_pa: 0.0,
         };
         let mut coef = Columns::default();
         coef.fill(&theta, &axial, &frame);
@@ -707,6 +725,48 @@ mod tests {
             .collect();
         sets.push(scattered);
         sets
+    }
+
+    /// The source with the ends at p_a (b = w_j column_k + t_j d_k p_a, `Rhs::Source`)
+    /// against the envelope Cholesky of the assembled free system with that b cell by cell,
+    /// on every kind of cavitated set, its residuals A p − b on the partial cells included.
+    #[test]
+    fn the_ends_source_matches_the_assembled_cholesky() {
+        for (n, n_z, grooves) in [(16, 8, false), (40, 17, true)] {
+            let (mut coef, axial) = system(n, n_z, grooves);
+            coef.ambient_pa = 1e5;
+            let modes = AxialModes::new(&axial);
+            let m = axial.m;
+            let weighted: Vec<f64> = (0..n).map(|k| coef.column_source(k)).collect();
+            let ends: Vec<f64> = (0..n).map(|k| coef.end_source(k)).collect();
+            let b: Vec<f64> = (0..n * m).map(|c| source(&coef, &axial, c)).collect();
+            let b_scale = b.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            let mut solver = Separable::default();
+            for (i, cavitated) in cavitated_sets(n, m).iter().enumerate() {
+                solver.prepare(&coef, &modes, cavitated, i == 0).unwrap();
+                let expected = reference_solve(&coef, &axial, cavitated, &b);
+                let scale = expected.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                let mut p = vec![f64::NAN; n * m];
+                let rhs = Rhs::Source {
+                    weighted: &weighted,
+                    ends: &ends,
+                };
+                solver.solve(&modes, rhs, &mut p);
+                for c in 0..n * m {
+                    assert!(
+                        (p[c] - expected[c]).abs() <= 1e-10 * scale,
+                        "n {n} set {i} cell {c}: {} vs {}",
+                        p[c],
+                        expected[c]
+                    );
+                }
+                let mut ap = vec![0.0; n * m];
+                apply(&coef, &axial, &p, &mut ap);
+                for (r, &c) in solver.residuals().iter().zip(solver.partial_cells()) {
+                    assert!((r - (ap[c] - b[c])).abs() <= 1e-8 * b_scale);
+                }
+            }
+        }
     }
 
     /// Against a second method (envelope Cholesky of the assembled free system): the same p
