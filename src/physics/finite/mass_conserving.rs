@@ -281,6 +281,7 @@ impl Finite {
         let modes = &inner.modes;
         let max_solves = cells + 10;
         let mut linear_solves = 0;
+        let mut separable_fresh = false;
         for solve in 1..=max_solves {
             let rows = &mut mc.rows;
             for k in 0..n {
@@ -338,9 +339,11 @@ impl Finite {
             };
             let split = use_split
                 .then(|| {
-                    solver
-                        .prepare(coef, modes, &rows.cavitated, solve == 1)
-                        .ok()
+                    // The operator is new to the separable solver until its first prepare of
+                    // this step (an earlier set may have gone to the block solve).
+                    let prepared = solver.prepare(coef, modes, &rows.cavitated, !separable_fresh);
+                    separable_fresh = prepared.is_ok();
+                    prepared.ok()
                 })
                 .flatten()
                 .map(|()| {
