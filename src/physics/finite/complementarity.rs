@@ -42,13 +42,6 @@ impl Workspace {
         }
     }
 
-    /// b_kj of the source of `fill_source`.
-    #[inline]
-    fn cell_source(&self, axial: &AxialMesh, k: usize, j: usize) -> f64 {
-        let end = self.ends.get(k).map_or(0.0, |e| axial.row_sum[j] * e);
-        axial.weight[j] * self.source[k] + end
-    }
-
     /// Solves A p = b (the source of `fill_source`) on the free cells, p = 0 on the cavitated
     /// ones, leaving the solver prepared for further solves on the same set.
     /// `new_coefficients`: `coef` changed since the last call.
@@ -156,9 +149,7 @@ pub(super) fn solve_reynolds(
     let max_solves = cells + 10;
     ws.fill_source(coef);
     // max |b| over cells.
-    let b_scale = (0..n).fold(0.0_f64, |a, k| {
-        (0..m).fold(a, |a, j| a.max(ws.cell_source(axial, k, j).abs()))
-    });
+    let b_scale = (0..n * m).fold(0.0_f64, |a, c| a.max(source(coef, axial, c).abs()));
     let mut worst = f64::INFINITY;
     for solve in 1..=max_solves {
         ws.solve_on_set(coef, modes, cavitated, solve == 1, p)?;

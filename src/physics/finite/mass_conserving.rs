@@ -337,17 +337,15 @@ impl Finite {
                 #[cfg(test)]
                 SolverChoice::Block => false,
             };
-            let split = use_split
-                .then(|| {
-                    // The operator is new to the separable solver until its first prepare of
-                    // this step (an earlier set may have gone to the block solve).
-                    let prepared = solver.prepare(coef, modes, &rows.cavitated, !separable_fresh);
-                    separable_fresh = prepared.is_ok();
-                    prepared.ok()
-                })
-                .flatten()
-                .map(|()| {
-                    solve_split(
+            let mut split = None;
+            if use_split {
+                // The operator is new to the separable solver until its first prepare of this
+                // step (an earlier set may have gone to the block solve).
+                separable_fresh = solver
+                    .prepare(coef, modes, &rows.cavitated, !separable_fresh)
+                    .is_ok();
+                if separable_fresh {
+                    split = Some(solve_split(
                         rows,
                         coef,
                         axial,
@@ -356,8 +354,9 @@ impl Finite {
                         &mut mc.split,
                         &mc.guess,
                         &mut mc.unknown,
-                    )
-                });
+                    ));
+                }
+            }
             linear_solves += split.map_or(0, |outcome| outcome.solves);
             if !split.is_some_and(|outcome| outcome.accepted) {
                 mc.split.fallbacks += usize::from(split.is_some());
