@@ -63,25 +63,25 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
 fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_run() {
     require_fmus();
     // One L/D: the monolithic run advances the film at each of its ~2e5 integrator steps
-    // (about 3 minutes). At L/D 0.2 the fed film cannot carry the paper's load: the journal
-    // reaches the clearance within the first revolution.
-    for ld in [0.5] {
-        let case = Case::fed_pin(Cavitation::MassConserving, ld);
-        let cosim = run(&case);
-        let mut reference = case.clone();
-        reference.coupling = CaseCoupling::Monolithic;
-        let monolithic = run(&reference);
-        let difference =
-            errors::orbit_relative_rms(&cosim.samples, &monolithic.samples, (0.0, 5.0 * TAU))
-                .expect("both runs sample the same crank angles");
-        eprintln!(
-            "mass_conserving L/D = {ld}: relative RMS difference in e over 5 revolutions \
-             {:.4} %, {} communication steps",
-            100.0 * difference,
-            cosim.steps
-        );
-        assert!(difference < 5e-4, "L/D = {ld}: {difference}");
-    }
+    // (about 3 minutes). At L/D 0.2 the journal reaches the clearance on the default fixed
+    // mesh, whose cells are too wide for the film's pressure peak there (180 cells around
+    // carry the load).
+    let ld = 0.5;
+    let case = Case::fed_pin(Cavitation::MassConserving, ld);
+    let cosim = run(&case);
+    let mut reference = case.clone();
+    reference.coupling = CaseCoupling::Monolithic;
+    let monolithic = run(&reference);
+    let difference =
+        errors::orbit_relative_rms(&cosim.samples, &monolithic.samples, (0.0, 5.0 * TAU))
+            .expect("both runs sample the same crank angles");
+    eprintln!(
+        "mass_conserving L/D = {ld}: relative RMS difference in e over 5 revolutions \
+         {:.4} %, {} communication steps",
+        100.0 * difference,
+        cosim.steps
+    );
+    assert!(difference < 5e-4, "L/D = {ld}: {difference}");
 }
 
 #[test]

@@ -203,7 +203,8 @@ pub trait FilmModel {
     }
 
     /// Moves the film content from t to t + `step_s` with the inputs at t (e extrapolated by
-    /// v over the step, v and omega held). A no-op for models without a film state.
+    /// v over the step, v and omega held). A no-op for models without a film state. On an
+    /// error the content is the one before the call (only warm starts may differ).
     fn advance(&mut self, kinematics: &Kinematics, step_s: f64) -> Result<(), FilmError> {
         let _ = (kinematics, step_s);
         Ok(())

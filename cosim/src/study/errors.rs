@@ -108,6 +108,9 @@ fn at_time(run: &[CommunicationPoint], t_s: f64) -> Option<[f64; 4]> {
     Some(std::array::from_fn(|k| sa[k] + w * (sb[k] - sa[k])))
 }
 
+/// (e_x, e_y, F_x, F_y) at each compared point (`signals`).
+type Signals = Vec<[f64; 4]>;
+
 /// The two runs' signals at the compared points: the reference's samples with crank angle in
 /// `window_rad`, and the model at the same crank angles (its own samples, which must be at
 /// the same angles) or at the same instants (interpolated in time).
@@ -116,7 +119,7 @@ fn compared_signals(
     reference: &[CommunicationPoint],
     window_rad: (f64, f64),
     basis: Basis,
-) -> Option<(Vec<[f64; 4]>, Vec<[f64; 4]>)> {
+) -> Option<(Signals, Signals)> {
     let reference = window(reference, window_rad);
     if reference.is_empty() {
         return None;

@@ -207,30 +207,23 @@ impl CoSimModel for JournalBearing {
 
 impl JournalBearing {
     /// Moves the film content over `step_s` from the current inputs. On failure the content
-    /// is put back as it was before the step (a failed solve may have left it half-updated).
+    /// is the one before the step (`FilmModel::advance` commits a step only when it succeeds),
+    /// so the outputs cached for it still hold.
     fn advance_film(&mut self, step_s: f64) -> Result<(), Failure> {
         let kinematics = self.kinematics();
         let film = self.film()?;
-        let before = film.clone();
-        let result = kinematics
+        kinematics
             .validate(film.geometry())
-            .and_then(|_| film.advance(&kinematics, step_s));
-        match result {
-            Ok(()) => {
-                // The cached outputs were those of the old content.
-                self.evaluation = Evaluation::Stale;
-                Ok(())
-            }
-            Err(error) => {
-                *film = before;
-                Err(match error {
-                    FilmError::InvalidParameter { .. } => {
-                        Failure::Parameter(super::parameter_error(error))
-                    }
-                    other => Failure::Film(other.to_string()),
-                })
-            }
-        }
+            .and_then(|_| film.advance(&kinematics, step_s))
+            .map_err(|error| match error {
+                FilmError::InvalidParameter { .. } => {
+                    Failure::Parameter(super::parameter_error(error))
+                }
+                other => Failure::Film(other.to_string()),
+            })?;
+        // The cached outputs were those of the old content.
+        self.evaluation = Evaluation::Stale;
+        Ok(())
     }
 
     /// A parameter change rebuilds the film; an input change only re-evaluates it.

@@ -77,7 +77,8 @@ impl FilmContent {
         }
         let [ex, ey] = self.eccentricity_m;
         let eps = ex.hypot(ey) / clearance_m;
-        if !(eps < 1.0) {
+        // NaN fails too.
+        if eps.is_nan() || eps >= 1.0 {
             return Err(damaged(format!(
                 "eccentricity ({ex}, {ey}) m of the content is not inside the clearance"
             )));

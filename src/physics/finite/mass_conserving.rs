@@ -398,13 +398,18 @@ impl Finite {
             }
             // Converged: the pressure (0 in the cavity) and the new fractions.
             let mut fraction = vec![1.0; cells];
-            for cl in 0..cells {
-                let x = mc.unknown[cl];
-                if mc.rows.cavitated[cl] {
-                    inner.pressure[cl] = 0.0;
-                    fraction[cl] = x.clamp(0.0, 1.0);
+            for (((&x, &cavitated), p), theta) in mc
+                .unknown
+                .iter()
+                .zip(&mc.rows.cavitated)
+                .zip(inner.pressure.iter_mut())
+                .zip(fraction.iter_mut())
+            {
+                if cavitated {
+                    *p = 0.0;
+                    *theta = x.clamp(0.0, 1.0);
                 } else {
-                    inner.pressure[cl] = x;
+                    *p = x;
                 }
             }
             let p = &mc.unknown;

@@ -14,7 +14,7 @@
 //! The set is fixed because the force is differentiable except where a cell changes state; the
 //! result is the one-sided derivative on the current set.
 
-use super::assemble::{apply, force, Columns, Frame, Perturbation};
+use super::assemble::{apply, Columns, Frame, Perturbation};
 use super::complementarity::Workspace;
 use super::mesh::{AxialMesh, ThetaMesh};
 use super::modes::AxialModes;
@@ -26,6 +26,11 @@ use super::supply::{self, SupplyCells};
 pub(super) struct Adjoint {
     /// λ_r, λ_t in cell order (0 on cavitated cells).
     lambda: [Vec<f64>; 2],
+    /// Per θ column k, for λ_r and λ_t: Σ_j w_j λ_kj and Σ_j t_j λ_kj (t_j the axial row
+    /// sums), so the source's part of every direction costs n, not n·m.
+    lambda_columns: [Vec<[f64; 2]>; 2],
+    /// Per θ column k: Σ_j 2 w_j p_kj, the pressure's share in F (assemble::force).
+    pressure_columns: Vec<f64>,
     dcoef: Columns,
     ax: Vec<f64>,
     weights: Vec<f64>,
@@ -78,6 +83,24 @@ impl Adjoint {
                     .solve(modes, Rhs::Separable(&self.weights), lambda);
             }
         }
+        self.pressure_columns.clear();
+        self.pressure_columns
+            .extend(solution.pressure.chunks_exact(m).map(|column| {
+                column
+                    .iter()
+                    .zip(&axial.weight)
+                    .map(|(p, w)| 2.0 * w * p)
+                    .sum::<f64>()
+            }));
+        for (sums, lambda) in self.lambda_columns.iter_mut().zip(&self.lambda) {
+            sums.clear();
+            sums.extend(lambda.chunks_exact(m).map(|column| {
+                column
+                    .iter()
+                    .zip(axial.weight.iter().zip(&axial.row_sum))
+                    .fold([0.0; 2], |[w, t], (l, (wj, tj))| [w + wj * l, t + tj * l])
+            }));
+        }
     }
 
     /// dF_loc/dx (line-of-centres components) along `direction`; needs `solve` first.
@@ -89,28 +112,38 @@ impl Adjoint {
         solution: &Solution,
         direction: Perturbation,
     ) -> [f64; 2] {
-        let cells = solution.linear.len();
         self.dcoef.fill_derivative(mesh, axial, frame, direction);
         supply::impose_derivative(solution.supply, mesh, direction, &mut self.dcoef);
-        self.ax.resize(cells, 0.0);
-        apply(&self.dcoef, axial, solution.linear, &mut self.ax);
-        let mut d = force(&self.dcoef, axial, solution.pressure);
-        let m = axial.m;
         let dcoef = &self.dcoef;
-        for (k, ((ax, radial), tangential)) in self
-            .ax
-            .chunks_exact(m)
-            .zip(self.lambda[0].chunks_exact(m))
-            .zip(self.lambda[1].chunks_exact(m))
+        // dg: the force weights move with a graded mesh.
+        let mut d = self
+            .pressure_columns
+            .iter()
             .enumerate()
-        {
-            // db − dA p on column k (assemble::source, column by column; the ends' source
-            // d_k t_j p_a moves with d_k, i.e. with h³ at the cell centre).
-            let (db, db_end) = (dcoef.column_source(k), dcoef.end_source(k));
-            for j in 0..m {
-                let rhs = axial.weight[j] * db + axial.row_sum[j] * db_end - ax[j];
-                d[0] += radial[j] * rhs;
-                d[1] += tangential[j] * rhs;
+            .fold([0.0; 2], |[r, t], (k, p)| {
+                [r + p * dcoef.force_r[k], t + p * dcoef.force_t[k]]
+            });
+        // db: per column, w_j db_k + t_j db_end_k (assemble::source; the ends' source
+        // d_k t_j p_a moves with d_k, i.e. with h³ at the cell centre).
+        for (i, sums) in self.lambda_columns.iter().enumerate() {
+            d[i] += sums.iter().enumerate().fold(0.0, |a, (k, [w, t])| {
+                a + w * dcoef.column_source(k) + t * dcoef.end_source(k)
+            });
+        }
+        // − dA p: the velocities and ω move only the source, so their pass over the cells is
+        // skipped.
+        let operator_moves = [&dcoef.g, &dcoef.d, &dcoef.supply]
+            .iter()
+            .any(|column| column.iter().any(|&v| v != 0.0));
+        if operator_moves {
+            self.ax.resize(solution.linear.len(), 0.0);
+            apply(dcoef, axial, solution.linear, &mut self.ax);
+            for (i, lambda) in self.lambda.iter().enumerate() {
+                d[i] -= lambda
+                    .iter()
+                    .zip(&self.ax)
+                    .map(|(l, ax)| l * ax)
+                    .sum::<f64>();
             }
         }
         d
