@@ -49,7 +49,7 @@ fn a_small_study_writes_its_tables_report_and_figures() {
     for section in [
         "## Global errors (Eq. 26) against the Finite model, %",
         "### L/D = 0.5",
-        "Against the mass-conserving film (fed pin, L/D = 0.5), %:",
+        "Against the mass-conserving film (fed pin, L/D = 0.5, both fed films on 90 × 20 cells fixed in the bearing), %:",
         "With its film history the mass-conserving film is thinnest at",
         "## Engineering outputs (the 1st revolution)",
         "## Run time (Table 9)",

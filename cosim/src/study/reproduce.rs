@@ -55,10 +55,19 @@ enum Reference {
     MassConserving,
 }
 
-/// Cells of the fed films, fixed in the bearing (the mass-conserving film's content lives on
-/// them): 4° in θ, whose discretisation error is about 0.5 % in F by the fixed mesh's
-/// measured error 40 / n_θ².
-const FED_CELLS: (usize, usize) = (90, 20);
+/// Cells of the fed films at `length_to_diameter`, fixed in the bearing (the mass-conserving
+/// film's content lives on them). 4° in θ (about 0.5 % in F by the fixed mesh's measured
+/// error 40 / n_θ²), and 1° where the mass-conserving film is thinnest, which needs them: the
+/// fifth revolution's h_min of the fed pin with 90 / 180 / 360 cells around is 0.180 / 0.161 /
+/// 0.147 µm at L/D 0.3, and at L/D 0.2 the journal reaches the clearance / 0.059 / 0.050 µm
+/// (the Reynolds film's: 0.226 / 0.225 / 0.225 and 0.125 / 0.124 / 0.123 µm; docs/results.md).
+fn fed_cells(length_to_diameter: f64) -> (usize, usize) {
+    if length_to_diameter <= 0.3 + 1e-9 {
+        (360, 20)
+    } else {
+        (90, 20)
+    }
+}
 
 impl Reference {
     /// The references of the paper's tables (and of Table 8's short-bearing equation).
@@ -89,8 +98,9 @@ impl Reference {
         }
     }
 
-    /// The Finite options of this reference, from the template's (cavitation, tolerance).
-    fn options(self, template: &FiniteOptions) -> FiniteOptions {
+    /// The Finite options of this reference at `length_to_diameter`, from the template's
+    /// (cavitation, tolerance).
+    fn options(self, template: &FiniteOptions, length_to_diameter: f64) -> FiniteOptions {
         let mut options = *template;
         match self {
             Reference::PaperMesh => {
@@ -104,7 +114,7 @@ impl Reference {
             }
             Reference::FedReynolds | Reference::MassConserving => {
                 options.mesh = FiniteMesh::Paper;
-                (options.n_theta, options.n_z) = FED_CELLS;
+                (options.n_theta, options.n_z) = fed_cells(length_to_diameter);
                 options.supply = PIN_FEED;
                 options.cavitation = if self == Reference::MassConserving {
                     Cavitation::MassConserving
@@ -168,7 +178,7 @@ pub fn reproduce(
                 case.geometry = BearingGeometry::paper(ld);
                 let label = match reference {
                     Some(reference) => {
-                        case.finite = reference.options(&options.template.finite);
+                        case.finite = reference.options(&options.template.finite, ld);
                         if reference == Reference::MassConserving
                             && matches!(
                                 case.coupling,
@@ -214,7 +224,7 @@ pub fn reproduce(
                 let mut case = options.template.clone();
                 case.model = ModelChoice::Finite;
                 case.geometry = BearingGeometry::paper(ld);
-                case.finite = reference.options(&options.template.finite);
+                case.finite = reference.options(&options.template.finite, ld);
                 case.finite.circumferential_flow = false;
                 // The FMU does not expose this research option, so these runs are monolithic.
                 case.coupling = CaseCoupling::Monolithic;
@@ -406,9 +416,11 @@ fn write_outputs(
             }
         }
         if let Some(mass_conserving) = reference_run(Reference::MassConserving, false) {
+            let (n_theta, n_z) = fed_cells(ld);
             writeln!(
                 report,
-                "Against the mass-conserving film (fed pin, L/D = {ld}), %:\n\n\
+                "Against the mass-conserving film (fed pin, L/D = {ld}, both fed films on \
+                 {n_theta} × {n_z} cells fixed in the bearing), %:\n\n\
                  | model | εx | εy | Fx | Fy |\n|---|---|---|---|---|"
             )
             .unwrap();
