@@ -33,7 +33,8 @@ impl Instance {
     /// Shared body of the four fmi2GetXXX. After a discarded step the model answers with the
     /// outputs of its last accepted point (`CoSimModel::do_step`); the call then says so with
     /// fmi2Warning, once per call, since those outputs do not describe the inputs the master
-    /// last set.
+    /// last set. A warning the model raised while reading (`CoSimModel::take_warning`) also
+    /// makes the call answer fmi2Warning.
     pub fn get_values<T>(
         &mut self,
         access: Access,
@@ -64,6 +65,15 @@ impl Instance {
             }
             outputs_read |= variable.causality == Causality::Output;
         }
+        let mut status = Status::Ok;
+        match self.call_model(|m| m.take_warning()) {
+            Ok(Some(message)) => {
+                self.report(Level::Warning, &message);
+                status = Status::Warning;
+            }
+            Ok(None) => {}
+            Err(status) => return status,
+        }
         if outputs_read && self.phase == StepFailed {
             let message = format!(
                 "the last step was discarded (fmi2DoStep answered fmi2Discard): the outputs are \
@@ -72,9 +82,9 @@ impl Instance {
                 self.last_successful_time()
             );
             self.report(Level::Warning, &message);
-            return Status::Warning;
+            status = Status::Warning;
         }
-        Status::Ok
+        status
     }
 
     /// Shared body of the four fmi2SetXXX.

@@ -49,6 +49,13 @@ pub trait CoSimModel: Default + Clone + Send + Serialize + DeserializeOwned + 's
     /// the reads that follow.
     fn prepare_get(&mut self, _access: Access, _vrs: &[ValueRef]) {}
 
+    /// A warning raised by the reads of the last fmi2GetXXX (e.g. outputs computed but of
+    /// doubtful accuracy), taken once per call after them: the layer logs it and the call
+    /// answers fmi2Warning.
+    fn take_warning(&mut self) -> Option<String> {
+        None
+    }
+
     /// Integers and enumerations.
     fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String> {
         Err(format!("no integer variable with value reference {vr}"))
@@ -114,6 +121,7 @@ pub trait ModelObject: Send {
     fn prepare_get(&mut self, access: Access, vrs: &[ValueRef]);
     fn get_real(&mut self, vr: ValueRef) -> Result<f64, String>;
     fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String>;
+    fn take_warning(&mut self) -> Option<String>;
     fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String>;
     fn set_integer(&mut self, vr: ValueRef, value: i32) -> Result<(), String>;
     fn get_boolean(&mut self, vr: ValueRef) -> Result<bool, String>;
@@ -161,6 +169,9 @@ impl<M: CoSimModel> ModelObject for M {
     }
     fn set_real(&mut self, vr: ValueRef, value: f64) -> Result<(), String> {
         CoSimModel::set_real(self, vr, value)
+    }
+    fn take_warning(&mut self) -> Option<String> {
+        CoSimModel::take_warning(self)
     }
     fn get_integer(&mut self, vr: ValueRef) -> Result<i32, String> {
         CoSimModel::get_integer(self, vr)

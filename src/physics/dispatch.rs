@@ -42,6 +42,14 @@ impl Film {
         }
     }
 
+    /// See [`Finite::under_resolved_peak`]; None for the closed-form models.
+    pub fn under_resolved_peak(&self, eps: f64) -> Option<String> {
+        match self {
+            Film::Finite(m) => m.under_resolved_peak(eps),
+            _ => None,
+        }
+    }
+
     fn inner(&mut self) -> &mut dyn FilmModel {
         match self {
             Film::Sommerfeld(m) => m,

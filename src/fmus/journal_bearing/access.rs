@@ -17,6 +17,10 @@ impl CoSimModel for JournalBearing {
         }
     }
 
+    fn take_warning(&mut self) -> Option<String> {
+        self.warning.take()
+    }
+
     fn get_real(&mut self, vr: ValueRef) -> Result<f64, String> {
         let p = &self.parameters;
         let value = match vr {

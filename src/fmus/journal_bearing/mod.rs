@@ -93,6 +93,13 @@ pub struct JournalBearing {
     /// Not serialized: recomputed on demand after deserialization.
     #[serde(skip)]
     evaluation: Evaluation,
+    /// The warning the last evaluation raised, for the read that asked for it.
+    #[serde(skip)]
+    warning: Option<String>,
+    /// Whether the instance has warned that its cells miss the pressure peak: once is enough
+    /// (not serialized: a restored instance warns again).
+    #[serde(skip)]
+    warned_resolution: bool,
 }
 
 impl Default for JournalBearing {
@@ -130,6 +137,8 @@ impl Default for JournalBearing {
             },
             film: None,
             evaluation: Evaluation::Stale,
+            warning: None,
+            warned_resolution: false,
         };
         for variable in VARIABLES {
             let written = match variable.ty {
@@ -353,11 +362,26 @@ impl JournalBearing {
             Evaluation::Stale => {
                 let film = self.film()?;
                 let result = evaluate(film, &kinematics);
+                if let Ok(output) = &result {
+                    self.check_resolution(output.eps);
+                }
                 self.evaluation = Evaluation::Output(result.clone());
                 result
             }
         };
         result.map_err(Failure::Film)
+    }
+
+    /// Raises the warning of a film whose cells miss its pressure peak, once per instance.
+    fn check_resolution(&mut self, eps: f64) {
+        if self.warned_resolution {
+            return;
+        }
+        let Some(film) = &self.film else { return };
+        if let Some(message) = film.under_resolved_peak(eps) {
+            self.warning = Some(message);
+            self.warned_resolution = true;
+        }
     }
 
     /// Outputs and the linearisation at the current inputs (cached).
@@ -368,6 +392,9 @@ impl JournalBearing {
             _ => {
                 let film = self.film()?;
                 let result = evaluate_linearized(film, &kinematics);
+                if let Ok((output, _)) = &result {
+                    self.check_resolution(output.eps);
+                }
                 self.evaluation = Evaluation::Linearized(result.clone());
                 result
             }

@@ -59,6 +59,7 @@ use mesh_layout::MeshLayout;
 use modes::AxialModes;
 use saved::FiniteState;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
 
 /// Below this ε the tangential stiffness leaves out the term from the mesh turning with e:
 /// that term is a discretisation effect divided by |e| and would grow without bound as e → 0.
@@ -146,6 +147,37 @@ impl Finite {
                 last_step: None,
             }),
         })
+    }
+
+    /// A warning when θ cells not graded toward h_min (the `paper` mesh, an ungraded `uniform`
+    /// one, and every mass-conserving mesh) are too wide for the pressure peak at `eps`:
+    /// h ≈ c (1 − ε + ε ψ²/2) doubles within ψ = √(2 (1 − ε)/ε) of h_min, and cells wider than
+    /// half that miss the peak (on the fed piston pin at ε 0.997, 90 uniform cells around let
+    /// the journal reach the clearance; docs/theory.md). None on a graded mesh.
+    pub fn under_resolved_peak(&self, eps: f64) -> Option<String> {
+        let layout = &self.inner.layout;
+        if layout.theta_grading > 0.0 || !(eps > 0.0 && eps < 1.0) {
+            return None;
+        }
+        let peak_rad = (2.0 * (1.0 - eps) / eps).sqrt();
+        let cell_rad = TAU / layout.n_theta as f64;
+        if cell_rad <= 0.5 * peak_rad {
+            return None;
+        }
+        let needed = (TAU / (0.5 * peak_rad)).ceil();
+        let other = if self.options.cavitation == Cavitation::MassConserving {
+            ""
+        } else {
+            ", or mesh = adaptive (graded toward h_min)"
+        };
+        Some(format!(
+            "the {} uniform θ cells ({:.2}° each) are wider than half the pressure peak at \
+             eps = {eps:.4} (about {:.2}° wide): the force is under-resolved and may be far \
+             too small; use n_theta >= {needed} (mesh = paper or uniform){other}",
+            layout.n_theta,
+            cell_rad.to_degrees(),
+            peak_rad.to_degrees()
+        ))
     }
 
     pub fn options(&self) -> &FiniteOptions {
