@@ -11,9 +11,9 @@
 //! with T the folded axial operator, w_j its weights and t_j its row sums (mesh.rs: zero but
 //! for the end row, whose wall conductance reaches the end z = ±L/2). The ends are held at the
 //! ambient pressure p_a (gauge, above the cavitation pressure), which enters the end row as the
-//! source d_k t_j p_a; with p_a = 0 the ends are at the cavitation pressure. The Couette term is the
-//! exact difference of face values and the squeeze term the exact cell integral, so the scheme
-//! conserves mass cell by cell. In the line-of-centres frame h = c + e_r cos ψ + e_t sin ψ
+//! source d_k t_j p_a; with p_a = 0 the ends are at the cavitation pressure. The Couette term
+//! is the exact difference of face values and the squeeze term the exact cell integral, so the
+//! scheme conserves mass cell by cell. In the line-of-centres frame h = c + e_r cos ψ + e_t sin ψ
 //! (e_t = 0 at the evaluation point) and ∂t h = v_r cos ψ + v_t sin ψ.
 
 use super::mesh::{AxialMesh, ThetaMesh};

@@ -11,10 +11,11 @@ use nalgebra::{Matrix2, Vector2};
 impl Finite {
     /// No load at all: the source is zero (e = 0, v = 0, no supply pressure and the ends at
     /// p_a = 0), so p ≡ 0 and every cell is on the edge of cavitating. (With p_a > 0 the
-    /// centred film is full, p ≡ p_a, and differentiable: the adjoint serves it.) F is then positively homogeneous to first
-    /// order: along a direction x, F(δx) = δ F₁(x) + O(δ²), F₁ the force of the same
-    /// cavitation problem with A unchanged and b = db/dx. K, C and ∂F/∂ω are these one-sided
-    /// slopes (the adjoint's, on the all-cavitated set, would be zero).
+    /// centred film is full, p ≡ p_a, and differentiable: the adjoint serves it.) F is then
+    /// positively homogeneous to first order: along a direction x, F(δx) = δ F₁(x) + O(δ²),
+    /// F₁ the force of the same cavitation problem with A unchanged and b = db/dx. K, C and
+    /// ∂F/∂ω are these one-sided slopes (the adjoint's, on the all-cavitated set, would be
+    /// zero).
     pub(super) fn at_rest(&self) -> bool {
         let coef = &self.inner.coef;
         (0..coef.beta.len()).all(|k| coef.column_source(k) == 0.0 && coef.end_source(k) == 0.0)

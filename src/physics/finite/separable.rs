@@ -464,15 +464,11 @@ impl Separable {
         q.resize(len * m, 0.0);
         match (rhs, self.source_kept) {
             (Rhs::Source { .. }, true) => q.copy_from_slice(&self.source_solution),
-            (Rhs::Separable(column), _) => {
-                for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
-                    for (x, load) in row.iter_mut().zip(&modes.load) {
-                        *x = load * column[k];
-                    }
-                }
-                self.solve_chains(&mut q);
-            }
-            (Rhs::Source { weighted, ends }, false) => {
+            (Rhs::Separable(weighted), _) | (Rhs::Source { weighted, .. }, false) => {
+                let ends = match rhs {
+                    Rhs::Source { ends, .. } => ends,
+                    _ => &[],
+                };
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
                     for (x, load) in row.iter_mut().zip(&modes.load) {
                         *x = load * weighted[k];
@@ -484,8 +480,10 @@ impl Separable {
                     }
                 }
                 self.solve_chains(&mut q);
-                self.source_solution.clone_from(&q);
-                self.source_kept = true;
+                if let Rhs::Source { .. } = rhs {
+                    self.source_solution.clone_from(&q);
+                    self.source_kept = true;
+                }
             }
             (Rhs::Cells(b), _) => {
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
