@@ -179,8 +179,11 @@ fn cavitated_film_with_open_ends_converges() {
     }
 }
 
-/// The force at the paper's geometry (L/D 0.5, ω 250 rad/s, steady) with the ends at 0 and at
-/// 1e5 Pa, on the default (adaptive) mesh, for the record.
+/// The paper's bearing in steady rotation (ω 250 rad/s) with the ends at 0 and at 1e5 Pa, on
+/// the default (adaptive) mesh. Expected from the comparison principle of the obstacle
+/// problem (A an M-matrix, b growing with p_a): raising the ends raises the field cell by
+/// cell, so p_max rises, the cavity can only shrink and the force changes; the values are
+/// printed for the record.
 #[test]
 fn ambient_pressure_changes_the_cavitated_force() {
     for ld in [0.2, 0.5, 1.0] {
