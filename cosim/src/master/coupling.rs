@@ -83,8 +83,11 @@ struct Wiring {
     bearing_force: Vec<u32>,
     /// F, eps and h_min: what every coupling reads.
     bearing_out: Vec<u32>,
-    /// K and C: what the linearised coupling reads, and the zero-order hold only to record.
-    bearing_coefficients: Vec<u32>,
+    /// F, eps, h_min, K and C, read in one fmi2GetReal: the FMU serves a request that
+    /// includes K or C by one linearised evaluation, where F read first and K, C after would
+    /// cost a plain evaluation and then the linearised one. What the linearised coupling
+    /// reads, and the zero-order hold only to record.
+    bearing_linearized: Vec<u32>,
     bearing_omega: u32,
     crank_force: Vec<u32>,
     crank_linear: Option<Vec<u32>>,
@@ -96,6 +99,8 @@ impl Wiring {
     fn new(bearing: &Slave, crank: &Slave, linearized: bool) -> Result<Self, MasterError> {
         let crank_out: Vec<&str> = KINEMATICS.iter().chain(&CRANK_EXTRA).copied().collect();
         let bearing_out: Vec<&str> = FORCE.iter().chain(&BEARING_EXTRA).copied().collect();
+        let bearing_linearized: Vec<&str> =
+            bearing_out.iter().chain(&COEFFICIENTS).copied().collect();
         let crank_linear = if linearized {
             let names: Vec<&str> = COEFFICIENTS.iter().chain(&REFERENCES).copied().collect();
             Some(crank.real_refs(&names)?)
@@ -113,7 +118,7 @@ impl Wiring {
             bearing_in: bearing.real_refs(&KINEMATICS)?,
             bearing_force: bearing.real_refs(&FORCE)?,
             bearing_out: bearing.real_refs(&bearing_out)?,
-            bearing_coefficients: bearing.real_refs(&COEFFICIENTS)?,
+            bearing_linearized: bearing.real_refs(&bearing_linearized)?,
             bearing_omega: bearing.real_refs(&["omega"])?[0],
             crank_force: crank.real_refs(&FORCE)?,
             crank_linear,
@@ -267,15 +272,18 @@ impl<'a> Coupler<'a> {
         {
             self.bearing_inputs = inputs;
         }
-        let mut y = [0.0; 4];
-        self.bearing.get_reals(&self.wiring.bearing_out, &mut y)?;
-        let mut k_c = [0.0; 8];
+        // F_x, F_y, eps, h_min, then K and C (left 0 when not read).
+        let mut y = [0.0; 12];
         if with_coefficients {
             self.bearing
-                .get_reals(&self.wiring.bearing_coefficients, &mut k_c)?;
+                .get_reals(&self.wiring.bearing_linearized, &mut y)?;
+        } else {
+            self.bearing
+                .get_reals(&self.wiring.bearing_out, &mut y[..4])?;
         }
+        let (y, k_c) = y.split_at(4);
         self.stats.force_evaluations += 1;
-        if y.iter().chain(&k_c).any(|v| !v.is_finite()) {
+        if y.iter().chain(k_c).any(|v| !v.is_finite()) {
             return Err(MasterError::Protocol(format!(
                 "{} returned a non-finite output (F, eps, h_min {y:?}, K, C {k_c:?})",
                 self.bearing.path().display()
