@@ -175,13 +175,45 @@ pub struct CouplingStats {
 
 /// How a trial step of the linearised coupling ended.
 enum Trial {
-    /// The step's end: kinematics, the bearing's outputs, and with a film state the force at
-    /// the start's film content.
-    Completed(CrankOutputs, BearingOutputs, Option<Vector2<f64>>),
+    /// The step's end: kinematics, the bearing's outputs, and the prediction error the step
+    /// control judges (`Prediction::error`, of the force at the start's film content when the
+    /// bearing has a film state).
+    Completed(CrankOutputs, BearingOutputs, f64),
+    /// With a film state: the force at the step's end with the film content of its start
+    /// missed the prediction by this error (> 1), so the bearing was not stepped at all.
+    Rejected(f64),
     /// The mechanism discarded the step or moved the journal past the clearance.
     Collapsed,
     /// The bearing could not give its outputs at the step's end.
     Failed(MasterError),
+}
+
+/// The step's change of length for a prediction error (in units of the tolerance): the
+/// prediction error of a linearisation is second order in the step.
+fn step_factor(error: f64) -> f64 {
+    (0.9 / error.max(1e-12).sqrt()).clamp(0.2, 2.0)
+}
+
+/// What the step control compares: the bearing's force at the step's start, its
+/// linearisation, and the tolerance.
+struct Prediction {
+    start: CrankOutputs,
+    film: BearingOutputs,
+    d_force_d_omega: Vector2<f64>,
+    rtol: f64,
+    atol_n: f64,
+}
+
+impl Prediction {
+    /// The error of the linear prediction of `force` at `end`, in units of the tolerance.
+    fn error(&self, end: &CrankOutputs, force: Vector2<f64>) -> f64 {
+        let (start, film) = (&self.start, &self.film);
+        let predicted =
+            film.force - film.stiffness * (end.e - start.e) - film.damping * (end.v - start.v)
+                + self.d_force_d_omega * (end.omega - start.omega);
+        let scale = self.atol_n + self.rtol * force.norm().max(film.force.norm());
+        (force - predicted).norm() / scale
+    }
 }
 
 pub(super) struct Coupler<'a> {
@@ -443,35 +475,36 @@ impl<'a> Coupler<'a> {
             if let (Some(refs), Some(d)) = (&omega_refs, d_force_d_omega) {
                 self.crank.set_reals(refs, &[d.x, d.y, kin.omega])?;
             }
-            let (next_kin, next_film, fixed_content_force) = match self.trial(&kin, t, h)? {
-                Trial::Completed(next_kin, next_film, fixed) => (next_kin, next_film, fixed),
-                Trial::Collapsed => {
-                    h = self.retry_smaller(&kin, t, h, min_step_s, None)?;
-                    continue;
-                }
-                Trial::Failed(failure) => {
-                    self.stats.failed_trials += 1;
-                    log::warn!(
+            let prediction = Prediction {
+                start: kin,
+                film,
+                d_force_d_omega: d_force_d_omega.unwrap_or_default(),
+                rtol,
+                atol_n,
+            };
+            let (next_kin, next_film, error) =
+                match self.trial(&prediction, t, h, h > min_step_s)? {
+                    Trial::Completed(next_kin, next_film, error) => (next_kin, next_film, error),
+                    Trial::Rejected(error) => {
+                        self.reject(&kin)?;
+                        h = (h * step_factor(error)).max(min_step_s);
+                        continue;
+                    }
+                    Trial::Collapsed => {
+                        h = self.retry_smaller(&kin, t, h, min_step_s, None)?;
+                        continue;
+                    }
+                    Trial::Failed(failure) => {
+                        self.stats.failed_trials += 1;
+                        log::warn!(
                         "t = {t:e} s: the bearing's outputs failed at the end of a trial step of \
                          {h:e} s ({failure}); redoing it with a smaller step"
                     );
-                    h = self.retry_smaller(&kin, t, h, min_step_s, Some(failure))?;
-                    continue;
-                }
-            };
-            let predicted = film.force
-                - film.stiffness * (next_kin.e - kin.e)
-                - film.damping * (next_kin.v - kin.v)
-                + d_force_d_omega.unwrap_or_default() * (next_kin.omega - kin.omega);
-            let scale = atol_n + rtol * next_film.force.norm().max(film.force.norm());
-            // With a film state the step is controlled on what the linearisation predicts, the
-            // force at the start's film content: the content's own change over the step comes
-            // in cell by cell (a cell that fills or ruptures is a jump no step makes small),
-            // and is taken after the step as the monolithic reference takes it after each of
-            // its integrator steps.
-            let error = (fixed_content_force.unwrap_or(next_film.force) - predicted).norm() / scale;
-            // The prediction error of a linearisation is second order in the step.
-            let factor = (0.9 / error.max(1e-12).sqrt()).clamp(0.2, 2.0);
+                        h = self.retry_smaller(&kin, t, h, min_step_s, Some(failure))?;
+                        continue;
+                    }
+                };
+            let factor = step_factor(error);
             if error > 1.0 {
                 if h > min_step_s {
                     self.reject(&kin)?;
@@ -522,32 +555,21 @@ impl<'a> Coupler<'a> {
     /// advances that state over [t, t + h] from the inputs at t, so handing it the end's inputs
     /// first would advance it from the wrong point. For an algebraic bearing the order makes no
     /// difference. A rejected trial restores both FMUs (`reject`).
-    fn trial(&mut self, start: &CrankOutputs, t_s: f64, h_s: f64) -> Result<Trial, MasterError> {
+    ///
+    /// With a film state the step is controlled on what the linearisation predicts, the force
+    /// at the start's film content: the content's own change over the step comes in cell by
+    /// cell (a cell that fills or ruptures is a jump no step makes small), and is taken after
+    /// the step as the monolithic reference takes it after each of its integrator steps. That
+    /// force is known before the bearing steps, so a step it rejects (`may_reject`) costs the
+    /// bearing one evaluation, not its step and a linearised evaluation besides.
+    fn trial(
+        &mut self,
+        prediction: &Prediction,
+        t_s: f64,
+        h_s: f64,
+        may_reject: bool,
+    ) -> Result<Trial, MasterError> {
         if self.crank.do_step(t_s, h_s)? == StepOutcome::Discarded {
-            return Ok(Trial::Collapsed);
-        }
-        // With a film state: the force at the step's end with the film content still that of
-        // its start (the FMU's outputs follow the inputs set, at its current content), then
-        // the start's inputs back for the step.
-        let fixed_content_force = if self.film_state {
-            let end = self.crank_outputs()?;
-            if end.e.norm() >= self.clearance_m {
-                self.stats.collapsed_trials += 1;
-                return Ok(Trial::Collapsed);
-            }
-            let force = match self.bearing_force_at(&end) {
-                Ok(force) => force,
-                Err(failure) => return Ok(Trial::Failed(failure)),
-            };
-            self.hand_inputs(start)?;
-            Some(force)
-        } else {
-            None
-        };
-        #[cfg(test)]
-        self.bearing_steps.push((t_s, self.bearing_inputs));
-        if self.bearing.do_step(t_s, h_s)? == StepOutcome::Discarded {
-            // fmi2Discard is the standard's request to redo the step smaller.
             return Ok(Trial::Collapsed);
         }
         let next_kin = self.crank_outputs()?;
@@ -557,13 +579,39 @@ impl<'a> Coupler<'a> {
             self.stats.collapsed_trials += 1;
             return Ok(Trial::Collapsed);
         }
+        let content_error = if self.film_state {
+            // The FMU's outputs follow the inputs set, at its current content; then the
+            // start's inputs go back for the step.
+            let force = match self.bearing_force_at(&next_kin) {
+                Ok(force) => force,
+                Err(failure) => return Ok(Trial::Failed(failure)),
+            };
+            let error = prediction.error(&next_kin, force);
+            if error > 1.0 && may_reject {
+                return Ok(Trial::Rejected(error));
+            }
+            self.hand_inputs(&prediction.start)?;
+            Some(error)
+        } else {
+            None
+        };
+        #[cfg(test)]
+        self.bearing_steps.push((t_s, self.bearing_inputs));
+        if self.bearing.do_step(t_s, h_s)? == StepOutcome::Discarded {
+            // fmi2Discard is the standard's request to redo the step smaller.
+            return Ok(Trial::Collapsed);
+        }
         #[cfg(test)]
         let next_kin_for_bearing = self.injected(t_s, h_s, next_kin);
         #[cfg(not(test))]
         let next_kin_for_bearing = next_kin;
         // Whatever the bearing answers here concerns a trial that can be undone.
         Ok(match self.bearing_outputs(&next_kin_for_bearing, true) {
-            Ok(next_film) => Trial::Completed(next_kin, next_film, fixed_content_force),
+            Ok(next_film) => {
+                let error =
+                    content_error.unwrap_or_else(|| prediction.error(&next_kin, next_film.force));
+                Trial::Completed(next_kin, next_film, error)
+            }
             Err(failure) => Trial::Failed(failure),
         })
     }
