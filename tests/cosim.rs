@@ -59,14 +59,10 @@ fn linearized_cosimulation_matches_the_monolithic_run() {
 /// master advances step by step (inputs at the start of each step, a rejected trial restored
 /// with fmi2SetFMUstate), against the monolithic ODE, which advances the same film over each
 /// accepted integrator step. Within 0.05 % RMS in e over all 5 revolutions, start-up included.
-#[test]
-fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_run() {
+/// The monolithic run advances the film at each of its ~2e5 integrator steps (about 3 minutes),
+/// hence one test per L/D, so that they run side by side.
+fn mass_conserving_cosimulation_matches_the_monolithic_run(ld: f64) {
     require_fmus();
-    // One L/D: the monolithic run advances the film at each of its ~2e5 integrator steps
-    // (about 3 minutes). At L/D 0.2 the journal reaches the clearance on the default fixed
-    // mesh, whose cells are too wide for the film's pressure peak there (180 cells around
-    // carry the load).
-    let ld = 0.5;
     let case = Case::fed_pin(Cavitation::MassConserving, ld);
     let cosim = run(&case);
     let mut reference = case.clone();
@@ -76,12 +72,26 @@ fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_ru
         errors::orbit_relative_rms(&cosim.samples, &monolithic.samples, (0.0, 5.0 * TAU))
             .expect("both runs sample the same crank angles");
     eprintln!(
-        "mass_conserving L/D = {ld}: relative RMS difference in e over 5 revolutions \
-         {:.4} %, {} communication steps",
+        "mass_conserving L/D = {ld}: relative RMS difference in e over 5 revolutions {:.4} %, \
+         {} communication steps",
         100.0 * difference,
         cosim.steps
     );
     assert!(difference < 5e-4, "L/D = {ld}: {difference}");
+}
+
+#[test]
+fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_run() {
+    mass_conserving_cosimulation_matches_the_monolithic_run(0.5);
+}
+
+/// Where the content's lag mattered most (0.053 % before the master extrapolated the content's
+/// drift over each step). At L/D 0.2 the journal reaches the clearance on the default fixed
+/// mesh, whose cells are too wide for the film's pressure peak there (180 cells around carry
+/// the load).
+#[test]
+fn the_mass_conserving_film_at_l_over_d_1_matches_the_monolithic_run() {
+    mass_conserving_cosimulation_matches_the_monolithic_run(1.0);
 }
 
 #[test]

@@ -32,12 +32,14 @@ impl Coupling {
 
     /// The default linearised coupling for a bearing with or without a film state. A film
     /// state (the mass-conserving film) is advanced once per communication step, first order
-    /// in the step, so it needs a tighter step: on the study's fed pin over 5 revolutions the
-    /// orbit differs from the monolithic run by 0.15 % RMS in e at rtol 1e-3 and by 0.016 % at
-    /// 1e-4, for twice the steps.
+    /// in the step, so it needs a tighter step. On the study's fed pin over 5 revolutions, with
+    /// the content's drift extrapolated over each step (`run_linearized`), the orbit differs
+    /// from the monolithic run by 0.016 % RMS in e at L/D 0.5 and 0.027 % at L/D 1.0 at rtol
+    /// 3e-4 (0.020 % and 0.041 % at 5e-4; without the drift 0.018 % and 0.053 % at 1e-4, in
+    /// 1.7 times as many steps).
     pub fn linearized_for(film_state: bool) -> Self {
         Coupling::Linearized {
-            rtol: if film_state { 1e-4 } else { 1e-3 },
+            rtol: if film_state { 3e-4 } else { 1e-3 },
             atol_n: 1e-3,
             initial_step_s: 1e-6,
             min_step_s: 1e-12,
@@ -178,7 +180,13 @@ enum Trial {
     /// The step's end: kinematics, the bearing's outputs, and the prediction error the step
     /// control judges (`Prediction::error`, of the force at the start's film content when the
     /// bearing has a film state).
-    Completed(CrankOutputs, BearingOutputs, f64),
+    Completed {
+        end: CrankOutputs,
+        film: BearingOutputs,
+        error: f64,
+        /// With a film state, the force at the end's inputs and the start's film content.
+        start_content_force: Option<Vector2<f64>>,
+    },
     /// With a film state: the force at the step's end with the film content of its start
     /// missed the prediction by this error (> 1), so the bearing was not stepped at all.
     Rejected(f64),
@@ -460,6 +468,9 @@ impl<'a> Coupler<'a> {
         let mut kin = self.crank_outputs()?;
         let mut film = self.bearing_outputs(&kin, true)?;
         record(self.point(t, &kin, &film)?);
+        // With a film state: how fast the force changed at fixed inputs over the last accepted
+        // step, from its content's change [N/s] (see below).
+        let mut content_drift = Vector2::zeros();
         while t < end_s && !reached(kin.q, end_q_rad) {
             h = h.min(end_s - t);
             let d_force_d_omega = self.force_per_omega(&omega_refs)?;
@@ -469,8 +480,13 @@ impl<'a> Coupler<'a> {
             linear[..4].copy_from_slice(film.stiffness.transpose().as_slice());
             linear[4..8].copy_from_slice(film.damping.transpose().as_slice());
             linear[8..].copy_from_slice(&[kin.e.x, kin.e.y, kin.v.x, kin.v.y]);
+            // The mechanism holds the force of the start's content over the step, while the
+            // content (and so the force) moves on: a lag of half the content's change per step,
+            // first order in the step. The last step's rate of that change, extrapolated over
+            // this one at its mean, takes most of it out.
+            let held = film.force + content_drift * (0.5 * h);
             self.crank
-                .set_reals(&self.wiring.crank_force, &[film.force.x, film.force.y])?;
+                .set_reals(&self.wiring.crank_force, &[held.x, held.y])?;
             self.crank.set_reals(&linear_refs, &linear)?;
             if let (Some(refs), Some(d)) = (&omega_refs, d_force_d_omega) {
                 self.crank.set_reals(refs, &[d.x, d.y, kin.omega])?;
@@ -482,9 +498,14 @@ impl<'a> Coupler<'a> {
                 rtol,
                 atol_n,
             };
-            let (next_kin, next_film, error) =
+            let (next_kin, next_film, error, start_content_force) =
                 match self.trial(&prediction, t, h, h > min_step_s)? {
-                    Trial::Completed(next_kin, next_film, error) => (next_kin, next_film, error),
+                    Trial::Completed {
+                        end,
+                        film,
+                        error,
+                        start_content_force,
+                    } => (end, film, error, start_content_force),
                     Trial::Rejected(error) => {
                         self.reject(&kin)?;
                         h = (h * step_factor(error)).max(min_step_s);
@@ -518,6 +539,9 @@ impl<'a> Coupler<'a> {
                 );
             }
             self.note_step(h, &film, &next_film);
+            if let Some(start_content_force) = start_content_force {
+                content_drift = (next_film.force - start_content_force) / h;
+            }
             t = if end_s - (t + h) < 1e-12 * end_s {
                 end_s
             } else {
@@ -579,7 +603,7 @@ impl<'a> Coupler<'a> {
             self.stats.collapsed_trials += 1;
             return Ok(Trial::Collapsed);
         }
-        let content_error = if self.film_state {
+        let start_content = if self.film_state {
             // The FMU's outputs follow the inputs set, at its current content; then the
             // start's inputs go back for the step.
             let force = match self.bearing_force_at(&next_kin) {
@@ -591,7 +615,7 @@ impl<'a> Coupler<'a> {
                 return Ok(Trial::Rejected(error));
             }
             self.hand_inputs(&prediction.start)?;
-            Some(error)
+            Some((force, error))
         } else {
             None
         };
@@ -607,10 +631,17 @@ impl<'a> Coupler<'a> {
         let next_kin_for_bearing = next_kin;
         // Whatever the bearing answers here concerns a trial that can be undone.
         Ok(match self.bearing_outputs(&next_kin_for_bearing, true) {
-            Ok(next_film) => {
-                let error =
-                    content_error.unwrap_or_else(|| prediction.error(&next_kin, next_film.force));
-                Trial::Completed(next_kin, next_film, error)
+            Ok(film) => {
+                let error = start_content.map_or_else(
+                    || prediction.error(&next_kin, film.force),
+                    |(_, error)| error,
+                );
+                Trial::Completed {
+                    end: next_kin,
+                    film,
+                    error,
+                    start_content_force: start_content.map(|(force, _)| force),
+                }
             }
             Err(failure) => Trial::Failed(failure),
         })
