@@ -331,22 +331,24 @@ impl Finite {
             solves_free_system: self.options.cavitation != Cavitation::Clip,
         };
         let mut output = field::outputs(&state, &self.inner.pressure, &mut self.inner.ws.ax);
-        let flows = flows::flows(
-            &self.inner.coef,
-            &self.inner.axial,
-            &self.inner.theta,
-            &frame,
-            &self.inner.supply,
-            &self.inner.pressure,
-            &mut self.inner.ws.ax,
-        );
-        output.side_flow_m3_s = flows.side_m3_s;
-        output.supply_flow_m3_s = flows.supply_m3_s;
+        // A stepped film content reports the flows of its last step (what its volume's change
+        // is the balance of); any other film those of its pressure now.
+        let step_flows = content.as_ref().and_then(|content| content.step_flows());
+        let [side, supply] = step_flows.unwrap_or_else(|| {
+            let flows = flows::flows(
+                &self.inner.coef,
+                &self.inner.axial,
+                &self.inner.theta,
+                &frame,
+                &self.inner.supply,
+                &self.inner.pressure,
+                &mut self.inner.ws.ax,
+            );
+            [flows.side_m3_s, flows.supply_m3_s]
+        });
+        output.side_flow_m3_s = side;
+        output.supply_flow_m3_s = supply;
         if let Some(content) = &content {
-            if let Some([side, supply]) = content.step_flows() {
-                output.side_flow_m3_s = side;
-                output.supply_flow_m3_s = supply;
-            }
             // The oil the content holds, at its own eccentricity.
             output.film_volume_m3 = self.content_volume(content);
             let cavitated: f64 = (0..self.inner.theta.n)

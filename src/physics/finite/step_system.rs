@@ -75,6 +75,7 @@ pub(super) struct SplitWorkspace {
     g: Vec<f64>,
     x0: Vec<f64>,
     work: Vec<f64>,
+    plan: SweepPlan,
     /// Active sets the split solve handed to the block solve (a count for the tests).
     pub fallbacks: usize,
 }
@@ -94,6 +95,20 @@ pub(super) struct SplitOutcome {
     pub solves: usize,
     /// Whether the solution met the interface tolerance (if not, `unknown` is not written).
     pub accepted: bool,
+}
+
+/// The cavitated rows in the order the sweep solves them, planned once per active set: the
+/// sweep runs a few times per set (once per GMRES iteration), and most cavitated cells have no
+/// full neighbour to take a pressure flow from.
+#[derive(Debug, Clone, Default)]
+struct SweepPlan {
+    /// Per cavitated cell of an axial row that has a start, in sweep order: the cell, the
+    /// upstream cell whose θ flows into it (NONE: none), and the end of its couplings.
+    order: Vec<(usize, usize, usize)>,
+    /// (full neighbour, coefficient) of the pressure flows into each cell, consecutive.
+    couplings: Vec<(usize, f64)>,
+    /// Axial rows that are one cavity all round, fed only by itself (solved in closed form).
+    rings: Vec<usize>,
 }
 
 impl StepRows {
@@ -185,11 +200,63 @@ impl StepRows {
         q
     }
 
+    /// Plans `sweep` for the current active set.
+    fn plan_sweep(&self, coef: &Columns, axial: &AxialMesh, plan: &mut SweepPlan) {
+        let (n, m) = (self.n, self.m);
+        plan.order.clear();
+        plan.couplings.clear();
+        plan.rings.clear();
+        let full = |c: usize| !self.cavitated[c];
+        for j in 0..m {
+            // A start: a cell whose θ does not wait on its upstream neighbour's.
+            let start = (0..n).find(|&k| {
+                let c = cell(k, j, m);
+                !self.cavitated[c] || self.inflow[c] == 0.0
+            });
+            let Some(start) = start else {
+                plan.rings.push(j);
+                continue;
+            };
+            let w = axial.weight[j];
+            for t in 0..n {
+                let k = self.downstream(start, t);
+                let c = cell(k, j, m);
+                if full(c) {
+                    continue;
+                }
+                // The pressure flow in from the full neighbours (p = 0 on cavitated ones).
+                let (prev, next) = (self.prev(k), self.next(k));
+                let d = coef.d[k];
+                let mut couple = |neighbour: usize, coefficient: f64| {
+                    if full(neighbour) {
+                        plan.couplings.push((neighbour, coefficient));
+                    }
+                };
+                couple(cell(next, j, m), w * coef.g[k]);
+                couple(cell(prev, j, m), w * coef.g[prev]);
+                if j + 1 < m {
+                    couple(cell(k, j + 1, m), -d * axial.off[j]);
+                }
+                if j > 0 {
+                    couple(cell(k, j - 1, m), -d * axial.off[j - 1]);
+                }
+                let upstream = if self.inflow[c] != 0.0 {
+                    cell(self.upstream(k), j, m)
+                } else {
+                    NONE
+                };
+                plan.order.push((c, upstream, plan.couplings.len()));
+            }
+        }
+    }
+
     /// θ on every cavitated cell from the pressure `p` (0 on them), by the transport rows
-    /// swept along each axial row with the flow; `homogeneous` leaves out the known terms
-    /// (the linear part of the map). Other cells of `theta` are left alone.
+    /// swept along each axial row with the flow (`plan` from `plan_sweep` for this set);
+    /// `homogeneous` leaves out the known terms (the linear part of the map). Other cells of
+    /// `theta` are left alone.
     fn sweep(
         &self,
+        plan: &SweepPlan,
         coef: &Columns,
         axial: &AxialMesh,
         p: &[f64],
@@ -198,51 +265,39 @@ impl StepRows {
     ) {
         let (n, m) = (self.n, self.m);
         let known = |c: usize| if homogeneous { 0.0 } else { self.rhs[c] };
-        for j in 0..m {
-            // A start: a cell whose θ does not wait on its upstream neighbour's.
-            let start = (0..n).find(|&k| {
+        let mut from = 0;
+        for &(c, upstream, to) in &plan.order {
+            let mut value = known(c);
+            for &(neighbour, coefficient) in &plan.couplings[from..to] {
+                value += coefficient * p[neighbour];
+            }
+            from = to;
+            if upstream != NONE {
+                value += self.inflow[c] * theta[upstream];
+            }
+            theta[c] = value / self.diag[c];
+        }
+        for &j in &plan.rings {
+            // The whole axial row is one cavity fed only by itself: θ_k = a_k θ_up + r_k
+            // around the ring. With θ_k = α_k θ_last + β_k from the column after `last` on,
+            // θ_last = β/(1 − α) (α < 1: the storage term takes a share of every cell's
+            // inflow).
+            let last = self.downstream(0, n - 1);
+            let (mut alpha, mut beta) = (1.0, 0.0);
+            for t in 0..n {
+                let k = self.downstream(0, t);
                 let c = cell(k, j, m);
-                !self.cavitated[c] || self.inflow[c] == 0.0
-            });
-            match start {
-                Some(start) => {
-                    for t in 0..n {
-                        let k = self.downstream(start, t);
-                        let c = cell(k, j, m);
-                        if !self.cavitated[c] {
-                            continue;
-                        }
-                        let mut value = known(c) + self.pressure_inflow(coef, axial, p, k, j);
-                        if self.inflow[c] != 0.0 {
-                            value += self.inflow[c] * theta[cell(self.upstream(k), j, m)];
-                        }
-                        theta[c] = value / self.diag[c];
-                    }
-                }
-                None => {
-                    // The whole axial row is one cavity fed only by itself: θ_k = a_k θ_up +
-                    // r_k around the ring. With θ_k = α_k θ_last + β_k from the column after
-                    // `last` on, θ_last = β/(1 − α) (α < 1: the storage term takes a share
-                    // of every cell's inflow).
-                    let last = self.downstream(0, n - 1);
-                    let (mut alpha, mut beta) = (1.0, 0.0);
-                    for t in 0..n {
-                        let k = self.downstream(0, t);
-                        let c = cell(k, j, m);
-                        let a = self.inflow[c] / self.diag[c];
-                        let r =
-                            (known(c) + self.pressure_inflow(coef, axial, p, k, j)) / self.diag[c];
-                        (alpha, beta) = (a * alpha, a * beta + r);
-                    }
-                    theta[cell(last, j, m)] = beta / (1.0 - alpha);
-                    for t in 0..n - 1 {
-                        let k = self.downstream(0, t);
-                        let c = cell(k, j, m);
-                        let up = theta[cell(self.upstream(k), j, m)];
-                        let r = known(c) + self.pressure_inflow(coef, axial, p, k, j);
-                        theta[c] = (r + self.inflow[c] * up) / self.diag[c];
-                    }
-                }
+                let a = self.inflow[c] / self.diag[c];
+                let r = (known(c) + self.pressure_inflow(coef, axial, p, k, j)) / self.diag[c];
+                (alpha, beta) = (a * alpha, a * beta + r);
+            }
+            theta[cell(last, j, m)] = beta / (1.0 - alpha);
+            for t in 0..n - 1 {
+                let k = self.downstream(0, t);
+                let c = cell(k, j, m);
+                let up = theta[cell(self.upstream(k), j, m)];
+                let r = known(c) + self.pressure_inflow(coef, axial, p, k, j);
+                theta[c] = (r + self.inflow[c] * up) / self.diag[c];
             }
         }
     }
@@ -305,9 +360,10 @@ pub(super) fn solve_split(
     // p(x0), θ(p(x0)) and the fixed-point residual θ_R − x0.
     let mut b = std::mem::take(&mut ws.b);
     let x0 = std::mem::take(&mut ws.x0);
+    rows.plan_sweep(coef, axial, &mut ws.plan);
     rows.full_rhs(ws, &x0, false, &mut b);
     solver.solve(modes, Rhs::Cells(&b), &mut ws.p);
-    rows.sweep(coef, axial, &ws.p, false, &mut ws.theta);
+    rows.sweep(&ws.plan, coef, axial, &ws.p, false, &mut ws.theta);
     let mut solves = 1;
     let residual: Vec<f64> = ws
         .interface
@@ -341,7 +397,7 @@ pub(super) fn solve_split(
             ws.work.clear();
             ws.work.resize(cells, 0.0);
             let mut theta_lin = std::mem::take(&mut ws.work);
-            rows.sweep(coef, axial, &pk, true, &mut theta_lin);
+            rows.sweep(&ws.plan, coef, axial, &pk, true, &mut theta_lin);
             let mut w: Vec<f64> = ws
                 .interface
                 .iter()
@@ -407,7 +463,7 @@ pub(super) fn solve_split(
                 *pa += yi * q;
             }
         }
-        rows.sweep(coef, axial, &ws.p, false, &mut ws.theta);
+        rows.sweep(&ws.plan, coef, axial, &ws.p, false, &mut ws.theta);
     }
     let worst = ws
         .interface
