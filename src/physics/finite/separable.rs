@@ -486,8 +486,8 @@ impl Separable {
                 }
             }
             (Rhs::Cells(b), _) => {
+                q.fill(0.0);
                 for (row, &k) in q.chunks_exact_mut(m).zip(&self.order) {
-                    row.fill(0.0);
                     // A load on a few cells (the mass-conserving step's fronts) skips the rest.
                     for (j, &bj) in b[k * m..(k + 1) * m].iter().enumerate() {
                         if bj == 0.0 {
