@@ -266,8 +266,14 @@ impl Finite {
         };
         let rows = &mut mc.rows;
         rows.reset(n, m, forward);
+        // The first active set: the cavity the content holds, and where the last evaluation
+        // (a warm start, at this content and the inputs of a moment ago) found the full film
+        // at p = 0, which is where it ruptures next. Only a start: the active set moves cells
+        // either way until the step's own conditions hold.
+        let ruptures = (self.warm && inner.cavitated.len() == cells).then_some(&inner.cavitated);
         for (cl, flag) in rows.cavitated.iter_mut().enumerate() {
-            *flag = !supply.is_prescribed(cl / m) && before.fraction[cl] < 1.0;
+            let rupture = ruptures.is_some_and(|cavitated| cavitated[cl]);
+            *flag = !supply.is_prescribed(cl / m) && (before.fraction[cl] < 1.0 || rupture);
         }
         mc.unknown.resize(cells, 0.0);
         mc.guess.clone_from(&before.fraction);
