@@ -63,17 +63,19 @@ impl Workspace {
     }
 }
 
-/// Solves A p = b on the free cells (`cavitated[c] == false`) of new coefficients `coef`,
-/// p = 0 on the cavitated ones, leaving the solver prepared for further solves on the set.
+/// Solves A p = b on the free cells (`cavitated[c] == false`) of `coef` (`new_coefficients`:
+/// not those the solver was last prepared for), p = 0 on the cavitated ones, leaving the
+/// solver prepared for further solves on the set.
 pub(super) fn solve_free(
     ws: &mut Workspace,
     coef: &Columns,
     modes: &AxialModes,
     cavitated: &[bool],
+    new_coefficients: bool,
     p: &mut [f64],
 ) -> Result<(), FilmError> {
     ws.fill_source(coef);
-    ws.solve_on_set(coef, modes, cavitated, true, p)
+    ws.solve_on_set(coef, modes, cavitated, new_coefficients, p)
 }
 
 /// Largest violation of the complementarity conditions, relative to the scales of p and b:
@@ -133,6 +135,7 @@ pub(super) fn solve_reynolds(
     modes: &AxialModes,
     tolerance: f64,
     locked: &[bool],
+    new_coefficients: bool,
     cavitated: &mut [bool],
     p: &mut [f64],
 ) -> Result<usize, FilmError> {
@@ -151,7 +154,7 @@ pub(super) fn solve_reynolds(
     let b_scale = (0..n * m).fold(0.0_f64, |a, c| a.max(source(coef, axial, c).abs()));
     let mut worst = f64::INFINITY;
     for solve in 1..=max_solves {
-        ws.solve_on_set(coef, modes, cavitated, solve == 1, p)?;
+        ws.solve_on_set(coef, modes, cavitated, solve == 1 && new_coefficients, p)?;
         let p_scale = max_abs(p);
         let mut changed = false;
         worst = 0.0;

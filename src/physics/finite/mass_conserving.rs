@@ -185,9 +185,11 @@ impl Finite {
         };
         // e + vΔt must stay inside the clearance too.
         let (dir, frame) = self.frame_of(&target)?;
+        self.swap_step_operator();
         self.prepare_operator(dir, &frame);
         let volume_before = self.content_volume(&before);
         let result = self.solve_step(&frame, &before, [after_e.x, after_e.y], step_s);
+        self.swap_step_operator();
         let (fractions, flows, iterations) = match result {
             Ok(r) => r,
             Err(error) => {

@@ -105,6 +105,25 @@ struct Inner {
     locked: Vec<bool>,
     mc: mass_conserving::Workspace,
     last_step: Option<FilmStep>,
+    /// The inputs the operator (mesh, coefficients, supply cells) and the separable factors
+    /// were prepared for by the last successful solve: an evaluation at the same inputs reuses
+    /// them (the mass-conserving master reads the film at a step's end inputs before and
+    /// after the step; an importer may read F and then K, C in two calls).
+    operator_for: Option<Kinematics>,
+    /// `MassConserving`: the operator of the step, at e + vΔt, kept apart so that a step
+    /// leaves the evaluation's operator as it was (`Finite::swap_step_operator`).
+    step_operator: Option<Box<Operator>>,
+}
+
+/// The parts of `Inner` that `prepare_operator` builds for one set of inputs, with the
+/// separable solver's factors of that operator.
+#[derive(Debug, Clone)]
+struct Operator {
+    theta: ThetaMesh,
+    coef: Columns,
+    arcs: supply::Arcs,
+    supply: supply::SupplyCells,
+    solver: separable::Separable,
 }
 
 impl Finite {
@@ -145,6 +164,8 @@ impl Finite {
                 locked: Vec::new(),
                 mc: mass_conserving::Workspace::default(),
                 last_step: None,
+                operator_for: None,
+                step_operator: None,
             }),
         })
     }
@@ -199,6 +220,7 @@ impl Finite {
     /// Forgets the warm start: the next Reynolds solve starts from the short-bearing guess.
     pub fn reset_warm_start(&mut self) {
         self.warm = false;
+        self.inner.operator_for = None;
     }
 
     /// `MassConserving`: puts the film back to `initial_fill` in every cell (what an FMU
@@ -259,7 +281,11 @@ impl Finite {
         kinematics: &Kinematics,
     ) -> Result<(LineOfCentres, Frame, FilmOutput), FilmError> {
         let (dir, frame) = self.frame_of(kinematics)?;
-        self.prepare_operator(dir, &frame);
+        let operator_unchanged = self.inner.operator_for == Some(*kinematics);
+        if !operator_unchanged {
+            self.prepare_operator(dir, &frame);
+        }
+        self.inner.operator_for = None;
         let m = self.inner.axial.m;
         let mass_conserving = self.has_film_state();
         if !self.warm && self.options.cavitation != Cavitation::Clip {
@@ -292,6 +318,7 @@ impl Finite {
                 &self.inner.modes,
                 self.options.tolerance,
                 &self.inner.locked,
+                !operator_unchanged,
                 &mut self.inner.cavitated,
                 &mut self.inner.pressure,
             )
@@ -303,6 +330,7 @@ impl Finite {
                     &self.inner.coef,
                     &self.inner.modes,
                     &self.inner.cavitated,
+                    !operator_unchanged,
                     &mut self.inner.linear,
                 )
                 .map(|()| {
@@ -319,6 +347,7 @@ impl Finite {
         }
         self.last = Some(dir);
         self.warm = true;
+        self.inner.operator_for = Some(*kinematics);
         let state = field::State {
             geometry: &self.geometry,
             mesh: &self.inner.theta,
@@ -373,6 +402,27 @@ impl Finite {
         }
         check_finite(&output)?;
         Ok((dir, frame, output))
+    }
+
+    /// Exchanges the operator with the step's own (`Inner::step_operator`, a copy of the
+    /// evaluation's the first time): called around a mass-conserving step, so that the step
+    /// prepares and factors its operator at e + vΔt in its own buffers.
+    pub(super) fn swap_step_operator(&mut self) {
+        let inner = &mut *self.inner;
+        let step = inner.step_operator.get_or_insert_with(|| {
+            Box::new(Operator {
+                theta: inner.theta.clone(),
+                coef: inner.coef.clone(),
+                arcs: inner.arcs.clone(),
+                supply: inner.supply.clone(),
+                solver: inner.ws.solver.clone(),
+            })
+        });
+        std::mem::swap(&mut inner.theta, &mut step.theta);
+        std::mem::swap(&mut inner.coef, &mut step.coef);
+        std::mem::swap(&mut inner.arcs, &mut step.arcs);
+        std::mem::swap(&mut inner.supply, &mut step.supply);
+        std::mem::swap(&mut inner.ws.solver, &mut step.solver);
     }
 
     /// Rebuilds the mesh (when it moves with e) and fills the operator and the supply terms at

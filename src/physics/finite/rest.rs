@@ -57,6 +57,9 @@ impl Finite {
         direction: Perturbation,
     ) -> Result<[f64; 2], FilmError> {
         let inner = &mut *self.inner;
+        // This problem has an operator of its own: the solver's factors no longer fit the last
+        // evaluation's.
+        inner.operator_for = None;
         let mut slope = Columns::default();
         slope.fill_derivative(&inner.theta, &inner.axial, frame, direction);
         supply::impose_derivative(&inner.supply, &inner.theta, direction, &mut slope);
@@ -83,6 +86,7 @@ impl Finite {
                     &inner.modes,
                     self.options.tolerance,
                     &inner.locked,
+                    true,
                     &mut cavitated,
                     &mut p,
                 )?;
@@ -94,6 +98,7 @@ impl Finite {
                     &problem,
                     &inner.modes,
                     &cavitated,
+                    true,
                     &mut p,
                 )?;
                 p.iter_mut().for_each(|v| *v = v.max(0.0));
