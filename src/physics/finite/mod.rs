@@ -112,7 +112,19 @@ struct Inner {
     operator_for: Option<Kinematics>,
     /// `MassConserving`: the operator of the step, at e + vΔt, kept apart so that a step
     /// leaves the evaluation's operator as it was (`Finite::swap_step_operator`).
-    step_operator: Option<Box<Operator>>,
+    step_operator: StepOperator,
+}
+
+/// Buffers only: every step prepares and factors its operator afresh, so a copy of the model
+/// (fmi2GetFMUstate, once per communication step) starts without them rather than copying
+/// them.
+#[derive(Debug, Default)]
+struct StepOperator(Option<Box<Operator>>);
+
+impl Clone for StepOperator {
+    fn clone(&self) -> Self {
+        Self(None)
+    }
 }
 
 /// The parts of `Inner` that `prepare_operator` builds for one set of inputs, with the
@@ -165,7 +177,7 @@ impl Finite {
                 mc: mass_conserving::Workspace::default(),
                 last_step: None,
                 operator_for: None,
-                step_operator: None,
+                step_operator: StepOperator::default(),
             }),
         })
     }
@@ -409,7 +421,7 @@ impl Finite {
     /// prepares and factors its operator at e + vΔt in its own buffers.
     pub(super) fn swap_step_operator(&mut self) {
         let inner = &mut *self.inner;
-        let step = inner.step_operator.get_or_insert_with(|| {
+        let step = inner.step_operator.0.get_or_insert_with(|| {
             Box::new(Operator {
                 theta: inner.theta.clone(),
                 coef: inner.coef.clone(),
