@@ -25,7 +25,7 @@ use super::assemble::{cell, Frame};
 use super::content::FilmContent;
 use super::cyclic_block::CyclicBlockTridiagonal;
 use super::step_system::{solve_block, solve_split, SplitWorkspace, StepRows};
-use super::Finite;
+use super::{Finite, Scratch};
 use crate::physics::{FilmError, Kinematics};
 use nalgebra::Vector2;
 use std::f64::consts::TAU;
@@ -61,33 +61,34 @@ enum SolverChoice {
     Block,
 }
 
-/// Buffers of the mass-conserving step.
+/// Buffers of the mass-conserving step. Only the last step's fractions (the next one's
+/// warm start) survive a copy of the model; the rest is rebuilt by every step.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Workspace {
     /// The rows of the current active set, and the buffers of their two solvers.
-    rows: StepRows,
-    split: SplitWorkspace,
-    system: CyclicBlockTridiagonal,
+    rows: Scratch<StepRows>,
+    split: Scratch<SplitWorkspace>,
+    system: Scratch<CyclicBlockTridiagonal>,
     /// Which solver takes each active set (the unit tests pin one).
     choice: SolverChoice,
     /// Solution of the linear system: p on full cells, θ on cavitated ones.
-    unknown: Vec<f64>,
+    unknown: Scratch<Vec<f64>>,
     /// (sin, cos) of the bearing-frame face angles 2πk/n, k = 0..=n.
-    faces: Vec<(f64, f64)>,
-    h_before: Vec<f64>,
-    h_after: Vec<f64>,
+    faces: Scratch<Vec<(f64, f64)>>,
+    h_before: Scratch<Vec<f64>>,
+    h_after: Scratch<Vec<f64>>,
     /// The last step's start and end fractions and its length: a step that continues it
     /// starts the front fractions from their linear extrapolation (only a warm start).
     last_start: Vec<f64>,
     last_end: Vec<f64>,
     last_step_s: f64,
-    guess: Vec<f64>,
+    guess: Scratch<Vec<f64>>,
 }
 
 impl Workspace {
     fn faces(&mut self, n: usize) -> &[(f64, f64)] {
         if self.faces.len() != n + 1 {
-            self.faces = (0..=n)
+            *self.faces = (0..=n)
                 .map(|k| (TAU * k as f64 / n as f64).sin_cos())
                 .collect();
             // Exactly periodic.
@@ -278,7 +279,7 @@ impl Finite {
             *flag = !supply.is_prescribed(cl / m) && (before.fraction[cl] < 1.0 || rupture);
         }
         mc.unknown.resize(cells, 0.0);
-        mc.guess.clone_from(&before.fraction);
+        (*mc.guess).clone_from(&before.fraction);
         if mc.last_end == before.fraction && mc.last_start.len() == cells {
             let ratio = step_s / mc.last_step_s;
             for ((g, &end), &start) in mc.guess.iter_mut().zip(&mc.last_end).zip(&mc.last_start) {

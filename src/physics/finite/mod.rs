@@ -111,19 +111,34 @@ struct Inner {
     /// after the step; an importer may read F and then K, C in two calls).
     operator_for: Option<Kinematics>,
     /// `MassConserving`: the operator of the step, at e + vΔt, kept apart so that a step
-    /// leaves the evaluation's operator as it was (`Finite::swap_step_operator`).
-    step_operator: StepOperator,
+    /// leaves the evaluation's operator as it was (`Finite::swap_step_operator`); every step
+    /// prepares and factors it afresh.
+    step_operator: Scratch<Option<Box<Operator>>>,
 }
 
-/// Buffers only: every step prepares and factors its operator afresh, so a copy of the model
-/// (fmi2GetFMUstate, once per communication step) starts without them rather than copying
-/// them.
+/// Working buffers whose contents no later computation reads before it writes them: a copy
+/// of the model (fmi2GetFMUstate, once per communication step) starts with empty ones rather
+/// than copying them. So its `clone` (and `clone_from`) give an empty one: copy into the
+/// buffer itself, `(*scratch).clone_from(..)`.
 #[derive(Debug, Default)]
-struct StepOperator(Option<Box<Operator>>);
+pub(super) struct Scratch<T: Default>(T);
 
-impl Clone for StepOperator {
+impl<T: Default> Clone for Scratch<T> {
     fn clone(&self) -> Self {
-        Self(None)
+        Self(T::default())
+    }
+}
+
+impl<T: Default> std::ops::Deref for Scratch<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
+impl<T: Default> std::ops::DerefMut for Scratch<T> {
+    fn deref_mut(&mut self) -> &mut T {
+        &mut self.0
     }
 }
 
@@ -177,7 +192,7 @@ impl Finite {
                 mc: mass_conserving::Workspace::default(),
                 last_step: None,
                 operator_for: None,
-                step_operator: StepOperator::default(),
+                step_operator: Scratch::default(),
             }),
         })
     }
