@@ -86,7 +86,7 @@ fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_ru
 }
 
 /// Where the content's lag mattered most (0.053 % before the master extrapolated the content's
-/// drift over each step). At L/D 0.2 the journal reaches the clearance on the default fixed
+/// drift over each step; 0.020 % with it). At L/D 0.2 the journal reaches the clearance on the default fixed
 /// mesh, whose cells are too wide for the film's pressure peak there (180 cells around carry
 /// the load).
 #[test]

@@ -34,12 +34,13 @@ impl Coupling {
     /// state (the mass-conserving film) is advanced once per communication step, first order
     /// in the step, so it needs a tighter step. On the study's fed pin over 5 revolutions, with
     /// the content's drift extrapolated over each step (`run_linearized`), the orbit differs
-    /// from the monolithic run by 0.016 % RMS in e at L/D 0.5 and 0.027 % at L/D 1.0 at rtol
-    /// 3e-4 (0.020 % and 0.041 % at 5e-4; without the drift 0.018 % and 0.053 % at 1e-4, in
-    /// 1.7 times as many steps).
+    /// from the monolithic run by 0.029 %, 0.011 % and 0.020 % RMS in e at L/D 0.2 (360 × 20
+    /// cells), 0.5 and 1.0 at rtol 1e-4 (without the drift 0.039 %, 0.018 % and 0.053 %). At
+    /// 3e-4 L/D 0.5 and 1.0 stay within 0.03 % in 1.6 times fewer steps, but the thinner L/D 0.2
+    /// film is 0.099 % off, its minimum 4 % too thin.
     pub fn linearized_for(film_state: bool) -> Self {
         Coupling::Linearized {
-            rtol: if film_state { 3e-4 } else { 1e-3 },
+            rtol: if film_state { 1e-4 } else { 1e-3 },
             atol_n: 1e-3,
             initial_step_s: 1e-6,
             min_step_s: 1e-12,
