@@ -432,3 +432,37 @@ fn every_declared_pair_of_every_model_matches_central_differences() {
         "too few pairs compared: {tally:?}"
     );
 }
+
+/// A journal a subnormal distance off centre (5e-324 m: a fuzzed input): eps and h_min have a
+/// finite derivative there (|e| c underflowed to 0 and made it 0/0), along e or along nothing.
+#[test]
+fn eps_and_h_min_have_a_finite_derivative_at_a_subnormal_eccentricity() {
+    let fmu = RawFmu::load(&fmu_path(FMU)).expect("JournalBearing.fmu loads");
+    let s = structure(&fmu);
+    let records = Records::default();
+    let c = fmu.instantiate(c"subnormal", &records, true);
+    assert!(!c.is_null());
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(fmu.lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(fmu.lib.fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmu.lib.fmi2ExitInitializationMode(c), 0);
+    }
+    let bearing = Bearing {
+        fmu: &fmu,
+        c,
+        input_vrs: s.inputs.iter().map(|(_, vr)| *vr).collect(),
+        output_vrs: ["eps", "h_min"]
+            .iter()
+            .map(|n| vr(&fmu.import, n))
+            .collect(),
+    };
+    bearing.set_inputs(&[5e-324, 0.0, 0.0, 0.0, 250.0]);
+    let e_x = vr(&fmu.import, "e_x");
+    for (knowns, seed) in [(vec![e_x], vec![1.0]), (vec![], vec![])] {
+        let d = bearing.derivative(&knowns, &seed);
+        assert!(d.iter().all(|v| v.is_finite()), "{knowns:?}: {d:?}");
+    }
+    // SAFETY: live instance, freed once.
+    unsafe { fmu.lib.fmi2FreeInstance(c) };
+}

@@ -93,9 +93,10 @@ impl JournalBearing {
         // eps = |e|/c has a corner at e = 0; 0 is its symmetric derivative there (what a
         // central difference gives, and the only answer linear in the seed).
         let e_norm_m = self.e_m[0].hypot(self.e_m[1]);
+        // The direction e/|e| first: |e| c underflows to 0 for a subnormal |e| (0/0 then).
         let eps = || {
             if e_norm_m > 0.0 {
-                (self.e_m[0] * dx[0] + self.e_m[1] * dx[1]) / (e_norm_m * clearance_m)
+                (self.e_m[0] / e_norm_m * dx[0] + self.e_m[1] / e_norm_m * dx[1]) / clearance_m
             } else {
                 0.0
             }
