@@ -2,8 +2,9 @@
 //!
 //! Reynolds: find p with p ≥ 0, r = A p − b ≥ 0, p·r = 0 (cell by cell; b includes the ends'
 //! source d_k t_j p_a, assemble.rs), the discrete Swift–Stieber condition (the variational
-//! form of Christopherson's p ≥ 0 problem). A is a symmetric M-matrix, so the primal–dual active-set method (Hintermüller, Ito & Kunisch, SIAM
-//! J. Optim. 13 (2002) 865–888, which is a semi-smooth Newton method on min(p, r) = 0) converges
+//! form of Christopherson's p ≥ 0 problem). A is a symmetric M-matrix, so the primal–dual
+//! active-set method (Hintermüller, Ito & Kunisch, SIAM J. Optim. 13 (2002) 865–888, which is
+//! a semi-smooth Newton method on min(p, r) = 0) converges
 //! in finitely many steps from any start and monotonically after the first. Each step solves the
 //! free cells' system exactly (separable.rs), p = 0 on the cavitated cells, and moves to the
 //! cavitated set the free cells with p < 0 and back the cavitated cells with r < 0. Warm-started

@@ -177,7 +177,36 @@ impl StepRows {
         }
     }
 
-    /// Pressure flow into cavitated cell (k, j) from its neighbours (p = 0 on cavitated cells).
+    /// The pressure flow into cavitated cell (k, j) from its full neighbours (p = 0 on the
+    /// cavitated ones): `couple(neighbour, coefficient)` for each, the flow being
+    /// Σ coefficient · p[neighbour].
+    fn full_neighbours(
+        &self,
+        coef: &Columns,
+        axial: &AxialMesh,
+        k: usize,
+        j: usize,
+        mut couple: impl FnMut(usize, f64),
+    ) {
+        let m = self.m;
+        let (prev, next) = (self.prev(k), self.next(k));
+        let (w, d) = (axial.weight[j], coef.d[k]);
+        let mut full = |neighbour: usize, coefficient: f64| {
+            if !self.cavitated[neighbour] {
+                couple(neighbour, coefficient);
+            }
+        };
+        full(cell(next, j, m), w * coef.g[k]);
+        full(cell(prev, j, m), w * coef.g[prev]);
+        if j + 1 < m {
+            full(cell(k, j + 1, m), -d * axial.off[j]);
+        }
+        if j > 0 {
+            full(cell(k, j - 1, m), -d * axial.off[j - 1]);
+        }
+    }
+
+    /// Σ coefficient · p over `full_neighbours`.
     fn pressure_inflow(
         &self,
         coef: &Columns,
@@ -186,17 +215,8 @@ impl StepRows {
         k: usize,
         j: usize,
     ) -> f64 {
-        let m = self.m;
-        let (prev, next) = (self.prev(k), self.next(k));
-        let w = axial.weight[j];
-        let d = coef.d[k];
-        let mut q = w * (coef.g[k] * p[cell(next, j, m)] + coef.g[prev] * p[cell(prev, j, m)]);
-        if j + 1 < m {
-            q -= d * axial.off[j] * p[cell(k, j + 1, m)];
-        }
-        if j > 0 {
-            q -= d * axial.off[j - 1] * p[cell(k, j - 1, m)];
-        }
+        let mut q = 0.0;
+        self.full_neighbours(coef, axial, k, j, |neighbour, g| q += g * p[neighbour]);
         q
     }
 
@@ -217,29 +237,15 @@ impl StepRows {
                 plan.rings.push(j);
                 continue;
             };
-            let w = axial.weight[j];
             for t in 0..n {
                 let k = self.downstream(start, t);
                 let c = cell(k, j, m);
                 if full(c) {
                     continue;
                 }
-                // The pressure flow in from the full neighbours (p = 0 on cavitated ones).
-                let (prev, next) = (self.prev(k), self.next(k));
-                let d = coef.d[k];
-                let mut couple = |neighbour: usize, coefficient: f64| {
-                    if full(neighbour) {
-                        plan.couplings.push((neighbour, coefficient));
-                    }
-                };
-                couple(cell(next, j, m), w * coef.g[k]);
-                couple(cell(prev, j, m), w * coef.g[prev]);
-                if j + 1 < m {
-                    couple(cell(k, j + 1, m), -d * axial.off[j]);
-                }
-                if j > 0 {
-                    couple(cell(k, j - 1, m), -d * axial.off[j - 1]);
-                }
+                self.full_neighbours(coef, axial, k, j, |neighbour, coefficient| {
+                    plan.couplings.push((neighbour, coefficient))
+                });
                 let upstream = if self.inflow[c] != 0.0 {
                     cell(self.upstream(k), j, m)
                 } else {
