@@ -281,9 +281,17 @@ impl Finite {
         mc.unknown.resize(cells, 0.0);
         (*mc.guess).clone_from(&before.fraction);
         if mc.last_end == before.fraction && mc.last_start.len() == cells {
+            // The last step's trend, carried over this one: the warm start of the front
+            // fractions, and a cell that it fills starts full (half the steps otherwise spend
+            // an active set on reopening the cells they fill).
             let ratio = step_s / mc.last_step_s;
-            for ((g, &end), &start) in mc.guess.iter_mut().zip(&mc.last_end).zip(&mc.last_start) {
-                *g = (end + ratio * (end - start)).clamp(0.0, 1.0);
+            let trend = mc.guess.iter_mut().zip(&mc.last_end).zip(&mc.last_start);
+            for (((guess, &end), &start), flag) in trend.zip(rows.cavitated.iter_mut()) {
+                let extrapolated = end + ratio * (end - start);
+                if end < 1.0 && extrapolated >= 1.0 {
+                    *flag = false;
+                }
+                *guess = extrapolated.clamp(0.0, 1.0);
             }
         }
         let solver = &mut inner.ws.solver;

@@ -322,6 +322,13 @@ impl Finite {
                 &mut self.inner.cavitated,
             );
         }
+        // The last evaluation's cavity less what its content held: where the content has
+        // filled since (a step), the film is more likely full than at p = 0.
+        if self.inner.locked.len() == self.inner.cavitated.len() {
+            for (flag, &was_locked) in self.inner.cavitated.iter_mut().zip(&self.inner.locked) {
+                *flag &= !was_locked;
+            }
+        }
         self.inner.locked.clear();
         let content = mass_conserving.then(|| self.content_or_initial(kinematics.eccentricity_m));
         if let Some(content) = &content {

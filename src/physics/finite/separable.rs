@@ -83,8 +83,11 @@ pub(super) struct Separable {
     back_pivots_valid: bool,
     product: Vec<f64>,
     scratch: Vec<f64>,
-    /// Cholesky factor of S, row-major lower triangle (|P| × |P|).
+    /// Cholesky factor of S, row-major lower triangle (|P| × |P|), and the P it was formed
+    /// for, if `capacitance_valid` (for the current chains).
     capacitance: Vec<f64>,
+    capacitance_for: Vec<usize>,
+    capacitance_valid: bool,
     /// Mode coefficients of the current solve, at u·m + l.
     q: Vec<f64>,
     /// B⁻¹ b of the `Rhs::Source` solved since the chains were last factored, if
@@ -159,6 +162,7 @@ impl Separable {
         self.source_kept = false;
         self.back_pivots_valid = false;
         self.inverse_valid = false;
+        self.capacitance_valid = false;
         for v in [&mut self.inv_pivot, &mut self.lower, &mut self.corner] {
             v.resize(len * m, 0.0);
         }
@@ -321,8 +325,15 @@ impl Separable {
         self.inverse.resize(slots * slots * m, 0.0);
         if slots == 0 {
             self.capacitance.clear();
+            self.capacitance_valid = false;
             return Ok(());
         }
+        // S depends on the chains and P only: an active-set step that changes no cell of P (a
+        // fifth of them in a co-simulation) keeps its factor.
+        if self.capacitance_valid && self.capacitance_for == self.partial {
+            return Ok(());
+        }
+        self.capacitance_valid = false;
         // The entries depend on the chains and the partial columns only, not on which of
         // their cells are cavitated: an active-set step that moves cells within the same
         // columns keeps them.
@@ -361,7 +372,10 @@ impl Separable {
                 *entry = dot(&self.product, modes.row(self.partial_at[q].1));
             }
         }
-        cholesky_in_place(&mut self.capacitance, size)
+        cholesky_in_place(&mut self.capacitance, size)?;
+        self.capacitance_for.clone_from(&self.partial);
+        self.capacitance_valid = true;
+        Ok(())
     }
 
     /// (M_l⁻¹)[a][b] between the partial columns of an open chain, in O(span · m): with the
@@ -786,13 +800,18 @@ mod tests {
             let sets = cavitated_sets(n, m);
             let mut solver = Separable::default();
             // In this order, with the solver kept, each step after the first may reuse what
-            // depends only on the operator, and on the removed and partial columns.
-            let steps = (0..sets.len()).map(|i| (&coef, i, i == 0)).chain(
-                (3..sets.len())
-                    .rev()
-                    .enumerate()
-                    .map(|(step, i)| (&other_coef, i, step == 0)),
-            );
+            // depends only on the operator, and on the removed and partial columns; each set
+            // comes twice (an active-set step that changes nothing keeps the capacitance
+            // factor), and the second operator starts on the set the first ended on (its
+            // factor must not be kept).
+            let steps = (0..sets.len())
+                .flat_map(|i| [(&coef, i, i == 0), (&coef, i, false)])
+                .chain(
+                    (3..sets.len())
+                        .rev()
+                        .enumerate()
+                        .map(|(step, i)| (&other_coef, i, step == 0)),
+                );
             for (coef, i, new_coefficients) in steps {
                 let cavitated = &sets[i];
                 solver
