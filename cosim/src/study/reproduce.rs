@@ -58,9 +58,11 @@ enum Reference {
 /// Cells of the fed films at `length_to_diameter`, fixed in the bearing (the mass-conserving
 /// film's content lives on them). 4° in θ (about 0.5 % in F by the fixed mesh's measured
 /// error 40 / n_θ²), and 1° where the mass-conserving film is thinnest, which needs them: the
-/// fifth revolution's h_min of the fed pin with 90 / 180 / 360 cells around is 0.180 / 0.161 /
-/// 0.147 µm at L/D 0.3, and at L/D 0.2 the journal reaches the clearance / 0.059 / 0.050 µm
-/// (the Reynolds film's: 0.226 / 0.225 / 0.225 and 0.125 / 0.124 / 0.123 µm; docs/results.md).
+/// fifth revolution's h_min of the fed pin with 90 / 180 / 360 / 720 cells around is 0.175 /
+/// 0.161 / 0.147 / 0.136 µm at L/D 0.3, and 0.053 / 0.056 / 0.050 µm at L/D 0.2, where 90
+/// cells take five times as long as 360 (the Reynolds film's: 0.226 / 0.225 / 0.225 and
+/// 0.125 / 0.124 / 0.123 µm on 90 / 180 / 360; docs/results.md). 720 cells would cost four
+/// times 360 for a minimum still not converged (an observed order of about 0.35).
 fn fed_cells(length_to_diameter: f64) -> (usize, usize) {
     if length_to_diameter <= 0.3 + 1e-9 {
         (360, 20)
