@@ -96,8 +96,11 @@ struct Inner {
     coef: Columns,
     /// Clip: the unclipped linear solution.
     linear: Vec<f64>,
-    ws: Workspace,
-    adjoint: sensitivity::Adjoint,
+    /// The evaluation's solver buffers and factors, and the adjoint's: every evaluation
+    /// prepares its solver before it reads it (an evaluation reusing the operator refactors
+    /// an empty solver), so a copy of the model leaves them out.
+    ws: Scratch<Workspace>,
+    adjoint: Scratch<sensitivity::Adjoint>,
     /// The supply arcs and where they fall on the mesh, for the last solve.
     arcs: supply::Arcs,
     supply: supply::SupplyCells,
@@ -184,8 +187,8 @@ impl Finite {
                 cavitated: vec![false; cells],
                 coef: Columns::default(),
                 linear: vec![0.0; cells],
-                ws: Workspace::default(),
-                adjoint: sensitivity::Adjoint::default(),
+                ws: Scratch::default(),
+                adjoint: Scratch::default(),
                 arcs: supply::Arcs::default(),
                 supply: supply::SupplyCells::default(),
                 locked: Vec::new(),
@@ -449,7 +452,7 @@ impl Finite {
                 coef: inner.coef.clone(),
                 arcs: inner.arcs.clone(),
                 supply: inner.supply.clone(),
-                solver: inner.ws.solver.clone(),
+                solver: separable::Separable::default(),
             })
         });
         std::mem::swap(&mut inner.theta, &mut step.theta);
