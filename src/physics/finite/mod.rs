@@ -119,7 +119,8 @@ struct Inner {
     step_operator: Scratch<Option<Box<Operator>>>,
 }
 
-/// Working buffers whose contents no later computation reads before it writes them: a copy
+/// Working buffers whose contents no later computation reads before it writes them, or
+/// caches that their empty default marks invalid (an empty separable solver refactors): a copy
 /// of the model (fmi2GetFMUstate, once per communication step) starts with empty ones rather
 /// than copying them. So its `clone` (and `clone_from`) give an empty one: copy into the
 /// buffer itself, `(*scratch).clone_from(..)`.
