@@ -62,9 +62,9 @@ const OMEGA_TERMS: [&str; 3] = ["dF_x_domega", "dF_y_domega", "omega_ref"];
 
 const ZOH_ADVICE: &str = "a held force is explicit in the squeeze-film damping: use a smaller \
      step or the linearized coupling";
-// A film on cells fixed in the bearing also gives way where its cells are too wide for the
-// pressure peak (≈ √(2 h_min/c) rad wide): on the study's fed pin at L/D 0.2 the journal
-// reaches the clearance with 90 cells around and not with 180 or 360.
+// A film on cells fixed in the bearing can also give way where its cells are too wide for the
+// pressure peak (≈ √(2 h_min/c) rad wide); on the study's fed pin at L/D 0.2 an earlier
+// coupling let the journal reach the clearance on 90 cells around.
 const LINEARIZED_ADVICE: &str = "it did so even with the smallest communication step \
      (the film cannot carry this load, or its mesh is too coarse for a film this thin: check \
      the bearing parameters, and with a mesh fixed in the bearing try more cells around)";

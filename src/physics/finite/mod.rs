@@ -204,8 +204,8 @@ impl Finite {
     /// A warning when θ cells not graded toward h_min (the `paper` mesh, an ungraded `uniform`
     /// one, and every mass-conserving mesh) are too wide for the pressure peak at `eps`:
     /// h ≈ c (1 − ε + ε ψ²/2) doubles within ψ = √(2 (1 − ε)/ε) of h_min, and cells wider than
-    /// half that miss the peak (on the fed piston pin at ε 0.997, 90 uniform cells around let
-    /// the journal reach the clearance; docs/theory.md). None on a graded mesh.
+    /// half that miss the peak (on the fed piston pin at ε 0.997, 90 uniform cells around carry
+    /// the load in five times the run time of 360; docs/theory.md). None on a graded mesh.
     pub fn under_resolved_peak(&self, eps: f64) -> Option<String> {
         let layout = &self.inner.layout;
         if layout.theta_grading > 0.0 || !(eps > 0.0 && eps < 1.0) {
