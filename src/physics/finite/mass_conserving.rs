@@ -393,14 +393,17 @@ impl Finite {
                     });
                 }
             }
-            let p_scale = (0..cells)
-                .filter(|&cl| !mc.rows.cavitated[cl])
-                .fold(0.0_f64, |a, cl| a.max(mc.unknown[cl].abs()));
+            // Branch-free, so that it vectorises.
+            let p_scale = mc
+                .unknown
+                .iter()
+                .zip(&mc.rows.cavitated)
+                .fold(0.0_f64, |a, (x, &cavitated)| {
+                    a.max(if cavitated { 0.0 } else { x.abs() })
+                });
             let mut changed = false;
-            for cl in 0..cells {
-                if supply.is_prescribed(cl / m) {
-                    continue;
-                }
+            let free_columns = (0..n).filter(|&k| !supply.is_prescribed(k));
+            for cl in free_columns.flat_map(|k| k * m..(k + 1) * m) {
                 let x = mc.unknown[cl];
                 if mc.rows.cavitated[cl] && x > 1.0 + FRACTION_TOLERANCE {
                     mc.rows.cavitated[cl] = false;

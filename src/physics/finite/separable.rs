@@ -86,6 +86,9 @@ pub(super) struct Separable {
     /// Cholesky factor of S, row-major lower triangle (|P| × |P|), and the P it was formed
     /// for, if `capacitance_valid` (for the current chains).
     capacitance: Vec<f64>,
+    /// 1 / the factor's diagonal: the factorisation and the solves multiply by it (a division
+    /// per entry was the factorisation's critical path).
+    capacitance_inverse_diagonal: Vec<f64>,
     capacitance_for: Vec<usize>,
     capacitance_valid: bool,
     /// Mode coefficients of the current solve, at u·m + l.
@@ -372,7 +375,11 @@ impl Separable {
                 *entry = dot(&self.product, modes.row(self.partial_at[q].1));
             }
         }
-        cholesky_in_place(&mut self.capacitance, size)?;
+        cholesky_in_place(
+            &mut self.capacitance,
+            size,
+            &mut self.capacitance_inverse_diagonal,
+        )?;
         self.capacitance_for.clone_from(&self.partial);
         self.capacitance_valid = true;
         Ok(())
@@ -473,6 +480,22 @@ impl Separable {
     /// Solves A_FF p_F = b_F with p = 0 on the cavitated cells (every cell of `p` is written);
     /// `residuals` then holds A p − b on the partial cells.
     pub fn solve(&mut self, modes: &AxialModes, rhs: Rhs, p: &mut [f64]) {
+        self.solve_modes(modes, rhs);
+        let q = std::mem::take(&mut self.q);
+        self.to_cells(modes, &q, None, p);
+        self.q = q;
+    }
+
+    /// The solution of the last `solve_modes` in mode space (per remaining column, in
+    /// elimination order, m coefficients each): solutions combine linearly there, and one
+    /// `to_cells` of the combination costs what one back transform does.
+    pub fn mode_solution(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// `solve` up to the mode coefficients (`mode_solution`), the capacitance correction
+    /// included, without the transform back to cells: |R| m² of a solve's ≈ |R| m² + 4 |R| m.
+    pub fn solve_modes(&mut self, modes: &AxialModes, rhs: Rhs) {
         let (m, len) = (self.m, self.order.len());
         let mut q = std::mem::take(&mut self.q);
         q.resize(len * m, 0.0);
@@ -523,20 +546,17 @@ impl Separable {
                 let coeffs = &q[u * m..(u + 1) * m];
                 self.mu.push(-dot(coeffs, modes.row(j)));
             }
-            let s = &self.capacitance;
+            let (s, inverse_diagonal) = (&self.capacitance, &self.capacitance_inverse_diagonal);
             for p in 0..size {
-                let mut v = self.mu[p];
-                for r in 0..p {
-                    v -= s[p * size + r] * self.mu[r];
-                }
-                self.mu[p] = v / s[p * size + p];
+                let v = self.mu[p] - dot(&s[p * size..p * size + p], &self.mu[..p]);
+                self.mu[p] = v * inverse_diagonal[p];
             }
             for p in (0..size).rev() {
                 let mut v = self.mu[p];
                 for r in p + 1..size {
                     v -= s[r * size + p] * self.mu[r];
                 }
-                self.mu[p] = v / s[p * size + p];
+                self.mu[p] = v * inverse_diagonal[p];
             }
             // q += M⁻¹ (E_P μ): the loads μ in mode space, at the partial columns.
             let mut x = std::mem::take(&mut self.scratch);
@@ -553,11 +573,25 @@ impl Separable {
             }
             self.scratch = x;
         }
-        for (k, column) in p.chunks_exact_mut(m).enumerate() {
+        self.q = q;
+    }
+
+    /// p on the cells from mode coefficients `q` (a `mode_solution`, or a linear combination
+    /// of them): on every column, or only on `columns` (the rest of `p` left as it was).
+    /// 0 on the removed columns and the partial cells.
+    pub fn to_cells(
+        &self,
+        modes: &AxialModes,
+        q: &[f64],
+        columns: Option<&[usize]>,
+        p: &mut [f64],
+    ) {
+        let m = self.m;
+        let column_to_cells = |k: usize, column: &mut [f64]| {
             let u = self.position[k];
             if u == REMOVED {
                 column.fill(0.0);
-                continue;
+                return;
             }
             // p_k· = Φ q_k·, as a sum of mode shapes (contiguous, vectorised).
             let coeffs = &q[u * m..(u + 1) * m];
@@ -572,11 +606,27 @@ impl Separable {
                     *x += coefficient * phi;
                 }
             }
+        };
+        match columns {
+            None => {
+                for (k, column) in p.chunks_exact_mut(m).enumerate() {
+                    column_to_cells(k, column);
+                }
+                for &c in &self.partial {
+                    p[c] = 0.0;
+                }
+            }
+            Some(columns) => {
+                for &k in columns {
+                    column_to_cells(k, &mut p[k * m..(k + 1) * m]);
+                }
+                for &c in &self.partial {
+                    if columns.contains(&(c / m)) {
+                        p[c] = 0.0;
+                    }
+                }
+            }
         }
-        for &c in &self.partial {
-            p[c] = 0.0;
-        }
-        self.q = q;
     }
 
     /// The cavitated cells of the columns that are not wholly cavitated (the set P).
@@ -596,14 +646,20 @@ impl Separable {
     }
 }
 
-/// S = L Lᵀ in place (row-major, lower triangle), every inner loop a contiguous dot product.
-fn cholesky_in_place(s: &mut [f64], size: usize) -> Result<(), FilmError> {
+/// S = L Lᵀ in place (row-major, lower triangle), every inner loop a contiguous dot product;
+/// `inverse_diagonal` gets 1 / L_pp.
+fn cholesky_in_place(
+    s: &mut [f64],
+    size: usize,
+    inverse_diagonal: &mut Vec<f64>,
+) -> Result<(), FilmError> {
+    inverse_diagonal.clear();
     for p in 0..size {
         let (done, rest) = s.split_at_mut(p * size);
         let row = &mut rest[..p + 1];
         for q in 0..p {
-            let row_q = &done[q * size..q * size + q + 1];
-            let value = (row[q] - dot(&row[..q], &row_q[..q])) / row_q[q];
+            let row_q = &done[q * size..q * size + q];
+            let value = (row[q] - dot(&row[..q], row_q)) * inverse_diagonal[q];
             row[q] = value;
         }
         let pivot = row[p] - dot(&row[..p], &row[..p]);
@@ -614,6 +670,7 @@ fn cholesky_in_place(s: &mut [f64], size: usize) -> Result<(), FilmError> {
             ));
         }
         row[p] = pivot.sqrt();
+        inverse_diagonal.push(1.0 / row[p]);
     }
     Ok(())
 }
@@ -843,6 +900,56 @@ mod tests {
                             assert!((r - (ap[c] - b[c])).abs() <= 1e-8 * b_scale);
                         }
                     }
+                }
+            }
+        }
+    }
+
+    /// Solutions combined in mode space and transformed back on some columns only (what the
+    /// mass-conserving step's GMRES does) against the same combination of the assembled
+    /// Cholesky's solutions; the other columns are left as they were.
+    #[test]
+    fn mode_solutions_combine_and_transform_back_on_chosen_columns() {
+        let (n, n_z) = (40, 17);
+        let (coef, axial) = system(n, n_z, true);
+        let modes = AxialModes::new(&axial);
+        let m = axial.m;
+        let first: Vec<f64> = (0..n * m).map(|c| ((c * 7919) % 13) as f64 - 6.0).collect();
+        let second: Vec<f64> = (0..n * m).map(|c| source(&coef, &axial, c)).collect();
+        let (a, b) = (0.7, -1.9);
+        let mut solver = Separable::default();
+        for (i, cavitated) in cavitated_sets(n, m).iter().enumerate() {
+            solver.prepare(&coef, &modes, cavitated, i == 0).unwrap();
+            solver.solve_modes(&modes, Rhs::Cells(&first));
+            let q_first = solver.mode_solution().to_vec();
+            solver.solve_modes(&modes, Rhs::Cells(&second));
+            let q: Vec<f64> = q_first
+                .iter()
+                .zip(solver.mode_solution())
+                .map(|(x, y)| a * x + b * y)
+                .collect();
+            let columns: Vec<usize> = (0..n).filter(|k| k % 3 == 1).collect();
+            let mut p = vec![f64::NAN; n * m];
+            solver.to_cells(&modes, &q, Some(&columns), &mut p);
+            let (x, y) = (
+                reference_solve(&coef, &axial, cavitated, &first),
+                reference_solve(&coef, &axial, cavitated, &second),
+            );
+            let expected: Vec<f64> = x.iter().zip(&y).map(|(x, y)| a * x + b * y).collect();
+            let scale = expected.iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+            for c in 0..n * m {
+                if columns.contains(&(c / m)) {
+                    assert!(
+                        (p[c] - expected[c]).abs() <= 1e-10 * scale,
+                        "set {i} cell {c}: {} vs {}",
+                        p[c],
+                        expected[c]
+                    );
+                } else {
+                    assert!(
+                        p[c].is_nan(),
+                        "set {i} cell {c} outside the columns was written"
+                    );
                 }
             }
         }

@@ -66,10 +66,14 @@ pub(super) struct SplitWorkspace {
     b: Vec<f64>,
     p: Vec<f64>,
     theta: Vec<f64>,
-    /// Krylov basis (|R| each), the pressure of each basis vector (cells each), the
-    /// Hessenberg matrix (column-major, (iterations + 1) each), Givens rotations, residuals.
+    /// Krylov basis (|R| each), the pressure of each basis vector in mode space (the
+    /// separable solver's `mode_solution`), the Hessenberg matrix (column-major,
+    /// (iterations + 1) each), Givens rotations, residuals.
     basis: Vec<Vec<f64>>,
-    pressures: Vec<Vec<f64>>,
+    basis_modes: Vec<Vec<f64>>,
+    /// p(x0) in mode space, and a basis vector's pressure on the cells the sweep reads.
+    start_modes: Vec<f64>,
+    basis_pressure: Vec<f64>,
     hessenberg: Vec<Vec<f64>>,
     rotations: Vec<(f64, f64)>,
     g: Vec<f64>,
@@ -109,6 +113,10 @@ struct SweepPlan {
     couplings: Vec<(usize, f64)>,
     /// Axial rows that are one cavity all round, fed only by itself (solved in closed form).
     rings: Vec<usize>,
+    /// The θ columns of the full cells the sweep reads p on (ascending): the GMRES iterations
+    /// transform their pressures back to cells there only. `read`: per column, whether it is one.
+    pressure_columns: Vec<usize>,
+    read: Vec<bool>,
 }
 
 impl StepRows {
@@ -226,6 +234,9 @@ impl StepRows {
         plan.order.clear();
         plan.couplings.clear();
         plan.rings.clear();
+        let read = &mut plan.read;
+        read.clear();
+        read.resize(n, false);
         let full = |c: usize| !self.cavitated[c];
         for j in 0..m {
             // A start: a cell whose θ does not wait on its upstream neighbour's.
@@ -235,6 +246,11 @@ impl StepRows {
             });
             let Some(start) = start else {
                 plan.rings.push(j);
+                for k in 0..n {
+                    self.full_neighbours(coef, axial, k, j, |neighbour, _| {
+                        read[neighbour / m] = true
+                    });
+                }
                 continue;
             };
             for t in 0..n {
@@ -244,6 +260,7 @@ impl StepRows {
                     continue;
                 }
                 self.full_neighbours(coef, axial, k, j, |neighbour, coefficient| {
+                    read[neighbour / m] = true;
                     plan.couplings.push((neighbour, coefficient))
                 });
                 let upstream = if self.inflow[c] != 0.0 {
@@ -254,6 +271,9 @@ impl StepRows {
                 plan.order.push((c, upstream, plan.couplings.len()));
             }
         }
+        plan.pressure_columns.clear();
+        plan.pressure_columns
+            .extend((0..n).filter(|&k| plan.read[k]));
     }
 
     /// θ on every cavitated cell from the pressure `p` (0 on them), by the transport rows
@@ -383,23 +403,34 @@ pub(super) fn solve_split(
         // GMRES on (I − M) δ = residual, M v = θ(p(v))_R the linear part of the map.
         let max_iterations = r;
         ws.basis.resize_with(max_iterations + 1, Vec::new);
-        ws.pressures.resize_with(max_iterations, Vec::new);
+        ws.basis_modes.resize_with(max_iterations, Vec::new);
         ws.hessenberg.resize_with(max_iterations, Vec::new);
         ws.rotations.clear();
         ws.g.clear();
         ws.g.resize(max_iterations + 1, 0.0);
         ws.g[0] = beta;
+        ws.start_modes.clear();
+        ws.start_modes.extend_from_slice(solver.mode_solution());
         ws.basis[0].clear();
         ws.basis[0].extend(residual.iter().map(|v| v / beta));
         let mut iterations = 0;
         for k in 0..max_iterations {
-            // w = v_k − M v_k; the pressure of v_k is kept to build p(x) at the end.
+            // w = v_k − M v_k. The sweep reads the pressure of v_k on a few columns only; its
+            // mode coefficients are kept to build p(x) at the end.
             let v = std::mem::take(&mut ws.basis[k]);
             rows.full_rhs(ws, &v, true, &mut b);
-            let mut pk = std::mem::take(&mut ws.pressures[k]);
-            pk.resize(cells, 0.0);
-            solver.solve(modes, Rhs::Cells(&b), &mut pk);
+            solver.solve_modes(modes, Rhs::Cells(&b));
             solves += 1;
+            ws.basis_modes[k].clear();
+            ws.basis_modes[k].extend_from_slice(solver.mode_solution());
+            let mut pk = std::mem::take(&mut ws.basis_pressure);
+            pk.resize(cells, 0.0);
+            solver.to_cells(
+                modes,
+                solver.mode_solution(),
+                Some(&ws.plan.pressure_columns),
+                &mut pk,
+            );
             ws.work.clear();
             ws.work.resize(cells, 0.0);
             let mut theta_lin = std::mem::take(&mut ws.work);
@@ -411,7 +442,7 @@ pub(super) fn solve_split(
                 .map(|(&c, vi)| vi - theta_lin[c])
                 .collect();
             ws.work = theta_lin;
-            ws.pressures[k] = pk;
+            ws.basis_pressure = pk;
             ws.basis[k] = v;
             // Modified Gram–Schmidt.
             let mut h = vec![0.0; k + 2];
@@ -451,7 +482,8 @@ pub(super) fn solve_split(
             ws.basis[k + 1].clear();
             ws.basis[k + 1].extend(w.iter().map(|v| v / w_norm));
         }
-        // y from the triangle, then x = x0 + V y and p = p(x0) + Σ y_i p(v_i).
+        // y from the triangle, then x = x0 + V y and p = p(x0) + Σ y_i p(v_i), summed in mode
+        // space and transformed back to cells once.
         let mut y = ws.g[..iterations].to_vec();
         for i in (0..iterations).rev() {
             let mut s = y[i];
@@ -461,14 +493,17 @@ pub(super) fn solve_split(
             let diagonal = ws.hessenberg[i][i];
             y[i] = if diagonal != 0.0 { s / diagonal } else { 0.0 };
         }
+        let mut q = std::mem::take(&mut ws.start_modes);
         for (i, &yi) in y.iter().enumerate() {
             for (xa, v) in x.iter_mut().zip(&ws.basis[i]) {
                 *xa += yi * v;
             }
-            for (pa, q) in ws.p.iter_mut().zip(&ws.pressures[i]) {
-                *pa += yi * q;
+            for (qa, qi) in q.iter_mut().zip(&ws.basis_modes[i]) {
+                *qa += yi * qi;
             }
         }
+        solver.to_cells(modes, &q, None, &mut ws.p);
+        ws.start_modes = q;
         rows.sweep(&ws.plan, coef, axial, &ws.p, false, &mut ws.theta);
     }
     let worst = ws
