@@ -87,7 +87,7 @@ fn linearized_cosimulation_of_the_mass_conserving_film_matches_the_monolithic_ru
 
 /// Where the content's lag mattered most (0.053 % before the master extrapolated the content's
 /// drift over each step; 0.020 % with it). At L/D 0.2 the default fixed cells are too wide for
-/// the film's pressure peak: the run carries the load but in 358 169 steps, and its monolithic
+/// the film's pressure peak: the run carries the load but in 353 715 steps, and its monolithic
 /// reference on 360 cells takes most of an hour, so the tests stop at L/D 0.5 and 1.0.
 #[test]
 fn the_mass_conserving_film_at_l_over_d_1_matches_the_monolithic_run() {

@@ -43,7 +43,7 @@ impl Film {
     }
 
     /// See [`Finite::under_resolved_peak`]; None for the closed-form models.
-    pub fn under_resolved_peak(&self, eps: f64) -> Option<String> {
+    pub fn under_resolved_peak(&self, eps: f64) -> Option<super::UnderResolvedPeak> {
         match self {
             Film::Finite(m) => m.under_resolved_peak(eps),
             _ => None,

@@ -12,6 +12,6 @@ mod spec;
 
 pub use dispatch::Film;
 pub use film::*;
-pub use finite::Finite;
+pub use finite::{Finite, UnderResolvedPeak};
 pub use short_bearing::{Dynamic, Gumbel, Sommerfeld};
 pub use spec::*;

@@ -167,6 +167,8 @@ impl JournalBearing {
     /// The unknowns read from a copy of this instance moved to x + t·dx.
     fn perturbed(&self, unknowns: &[ValueRef], dx: &[f64; 5], t: f64) -> Result<Vec<f64>, String> {
         let mut copy = self.clone();
+        // Warnings of a neighbouring point are not the instance's: the copy has its own record.
+        copy.warned_resolution = super::WarnedResolution::default();
         for (&vr, d) in INPUTS.iter().zip(dx) {
             let value = copy.get_real(vr)? + t * d;
             copy.set_real(vr, value)?;

@@ -17,6 +17,8 @@ use crate::physics::{
     FilmSpec, FiniteMesh, FiniteOptions, Kinematics, Quadrature, Supply,
 };
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use variables::*;
 
 /// Parameter values as set through the FMI (validated at exit of initialization). Part of the
@@ -96,11 +98,19 @@ pub struct JournalBearing {
     /// The warning the last evaluation raised, for the read that asked for it.
     #[serde(skip)]
     warning: Option<String>,
-    /// Whether the instance has warned that its cells miss the pressure peak: once is enough
-    /// (not serialized: a restored instance warns again).
+    /// What the instance has warned of cells that miss the pressure peak.
     #[serde(skip)]
-    warned_resolution: bool,
+    warned_resolution: WarnedResolution,
 }
+
+/// The cell count the last warning that the cells miss the pressure peak asked for (0: none
+/// yet). A film that keeps thinning is warned again once it needs half as many again (the
+/// first count would not do), not on every read. Shared by an instance and its saved FMU
+/// states: what the instance has told its logger is not undone by fmi2SetFMUstate (a trial
+/// step redone after a restore would repeat the warning). Not serialized: a deserialized
+/// state warns again.
+#[derive(Debug, Clone, Default)]
+pub(super) struct WarnedResolution(Arc<AtomicUsize>);
 
 impl Default for JournalBearing {
     /// Every parameter and input at its start value in the variable table.
@@ -138,7 +148,7 @@ impl Default for JournalBearing {
             film: None,
             evaluation: Evaluation::Stale,
             warning: None,
-            warned_resolution: false,
+            warned_resolution: WarnedResolution::default(),
         };
         for variable in VARIABLES {
             let written = match variable.ty {
@@ -372,16 +382,20 @@ impl JournalBearing {
         result.map_err(Failure::Film)
     }
 
-    /// Raises the warning of a film whose cells miss its pressure peak, once per instance.
+    /// Raises the warning of a film whose cells miss its pressure peak: the first time, and
+    /// again each time the count the film needs has grown by half since the last warning.
     fn check_resolution(&mut self, eps: f64) {
-        if self.warned_resolution {
+        let Some(film) = &self.film else { return };
+        let Some(peak) = film.under_resolved_peak(eps) else {
+            return;
+        };
+        let last = &self.warned_resolution.0;
+        let told = last.load(Ordering::Relaxed);
+        if told != 0 && 2 * peak.needed_n_theta < 3 * told {
             return;
         }
-        let Some(film) = &self.film else { return };
-        if let Some(message) = film.under_resolved_peak(eps) {
-            self.warning = Some(message);
-            self.warned_resolution = true;
-        }
+        last.store(peak.needed_n_theta, Ordering::Relaxed);
+        self.warning = Some(peak.message);
     }
 
     /// Outputs and the linearisation at the current inputs (cached).

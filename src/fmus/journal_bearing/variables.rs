@@ -491,8 +491,9 @@ earlier FMU state (fmi2SetFMUstate) or reset to continue.</li>
 <li>Cells not graded toward h_min (mesh = paper, an ungraded uniform mesh, and every mesh of
 mass_conserving) are too coarse for the pressure peak of a thin film: where a cell is wider than
 half the angle over which h doubles, sqrt(2 (1 - eps)/eps), the first such fmi2GetReal answers
-fmi2Warning (once per instance) with a message giving the n_theta that resolves it; the force
-there can be far too small.</li>
+fmi2Warning with a message giving the n_theta that resolves it, and a later read again each
+time the film, thinning, needs half as many cells again; the force there can be far too
+small.</li>
 <li>Parameters are fixed; bad values are rejected by fmi2ExitInitializationMode with a message.</li>
 <li>Oil supply (finite model only; the short-bearing models ignore it): <code>supply</code> =
 none (periodic film), max_film_line (p = supply_pressure on the axial line through the maximum

@@ -157,6 +157,15 @@ struct Operator {
     solver: separable::Separable,
 }
 
+/// θ cells too wide for the pressure peak ([`Finite::under_resolved_peak`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnderResolvedPeak {
+    /// The uniform cells around that would resolve the peak.
+    pub needed_n_theta: usize,
+    /// What to tell the user.
+    pub message: String,
+}
+
 impl Finite {
     /// Builds the model, rejecting bad geometry or options ([`FiniteOptions::validate`]).
     pub fn new(geometry: BearingGeometry, options: FiniteOptions) -> Result<Self, FilmError> {
@@ -206,7 +215,7 @@ impl Finite {
     /// h ≈ c (1 − ε + ε ψ²/2) doubles within ψ = √(2 (1 − ε)/ε) of h_min, and cells wider than
     /// half that miss the peak (on the fed piston pin at ε 0.997, 90 uniform cells around carry
     /// the load in five times the run time of 360; docs/theory.md). None on a graded mesh.
-    pub fn under_resolved_peak(&self, eps: f64) -> Option<String> {
+    pub fn under_resolved_peak(&self, eps: f64) -> Option<UnderResolvedPeak> {
         let layout = &self.inner.layout;
         if layout.theta_grading > 0.0 || !(eps > 0.0 && eps < 1.0) {
             return None;
@@ -222,14 +231,18 @@ impl Finite {
         } else {
             ", or mesh = adaptive (graded toward h_min)"
         };
-        Some(format!(
+        let message = format!(
             "the {} uniform θ cells ({:.2}° each) are wider than half the pressure peak at \
              eps = {eps:.4} (about {:.2}° wide): the force is under-resolved and may be far \
              too small; use n_theta >= {needed} (mesh = paper or uniform){other}",
             layout.n_theta,
             cell_rad.to_degrees(),
             peak_rad.to_degrees()
-        ))
+        );
+        Some(UnderResolvedPeak {
+            needed_n_theta: needed as usize,
+            message,
+        })
     }
 
     pub fn options(&self) -> &FiniteOptions {
