@@ -49,7 +49,8 @@ enum Command {
     Reproduce(ReproduceArgs),
     /// Measure run times side by side: each case through the FMUs (linearized coupling) and
     /// monolithic, rounds interleaved; prints the FMI overhead and the ratio to the Dynamic
-    /// model, and writes bench.csv and the table of bench.md (between its markers).
+    /// model, and writes bench.csv and the table of bench.md (between its markers); --fed adds
+    /// the study's fed films (through the FMUs).
     Bench(BenchArgs),
 }
 
@@ -70,6 +71,14 @@ struct BenchArgs {
     /// Runs of each case (the median is reported)
     #[arg(long, default_value_t = 5)]
     rounds: usize,
+    /// Also measure, at each L/D, the study's fed films: the Finite model with the pin feed,
+    /// cavitation reynolds and mass_conserving, on the cells `reproduce` uses (fixed in the
+    /// bearing: 360 x 20 at L/D <= 0.3, else 90 x 20), through the FMUs only (linearized, the
+    /// mass-conserving film at its tighter default tolerance; no monolithic run, it would take
+    /// minutes), in the same rounds. Their rows show the ratio to the Dynamic linearized row of
+    /// the same L/D (so keep dynamic in --model) and no FMI overhead
+    #[arg(long)]
+    fed: bool,
     /// The bearing FMU
     #[arg(long, default_value = "fmu-build/JournalBearing.fmu")]
     bearing_fmu: PathBuf,
@@ -636,6 +645,7 @@ fn bench(args: &BenchArgs) -> Result<(), String> {
         models: args.model.iter().map(|&m| m.into()).collect(),
         ratios: args.ld.clone(),
         rounds: args.rounds,
+        fed: args.fed,
     };
     let rows = study::bench::benchmark(&options, &mut |round| {
         eprintln!("round {} of {}", round + 1, args.rounds)

@@ -44,6 +44,17 @@ fn a_small_study_writes_its_tables_report_and_figures() {
     assert!(timings.starts_with("ld,model,coupling,wall_s,steps,force_evaluations\n"));
     // dynamic + four Finite runs.
     assert_eq!(timings.lines().count(), 1 + 5, "{timings}");
+    // Every row has the header's fields (the fed cases' labels hold commas, so are quoted).
+    for table in [&errors, &timings] {
+        let header_fields = csv_fields(table.lines().next().unwrap());
+        for line in table.lines() {
+            assert_eq!(csv_fields(line), header_fields, "{line}");
+        }
+    }
+    assert!(
+        timings.contains("\"finite, fed (mass-conserving)\""),
+        "{timings}"
+    );
 
     let report = std::fs::read_to_string(&report_path).unwrap();
     for section in [
@@ -74,4 +85,18 @@ fn a_small_study_writes_its_tables_report_and_figures() {
             "{figure} not in the report"
         );
     }
+}
+
+/// The number of fields of a CSV line (commas inside double quotes do not separate).
+fn csv_fields(line: &str) -> usize {
+    let mut quoted = false;
+    1 + line
+        .chars()
+        .filter(|&c| {
+            if c == '"' {
+                quoted = !quoted;
+            }
+            c == ',' && !quoted
+        })
+        .count()
 }

@@ -47,6 +47,31 @@ pub const PIN_FEED: Supply = Supply::AxialGrooves {
     width_rad: 20.0 * std::f64::consts::PI / 180.0,
 };
 
+/// Cells of the fed films at `length_to_diameter`, fixed in the bearing (the mass-conserving
+/// film's content lives on them). 4° in θ (about 0.5 % in F by the fixed mesh's measured
+/// error 40 / n_θ²), and 1° where the mass-conserving film is thinnest, which needs them: the
+/// fifth revolution's h_min of the fed pin with 90 / 180 / 360 / 720 cells around is 0.175 /
+/// 0.161 / 0.147 / 0.136 µm at L/D 0.3, and 0.053 / 0.056 / 0.050 µm at L/D 0.2, where 90
+/// cells take five times as long as 360 (the Reynolds film's: 0.226 / 0.225 / 0.225 and
+/// 0.125 / 0.124 / 0.123 µm on 90 / 180 / 360; docs/results.md). 720 cells would cost four
+/// times 360 for a minimum still not converged (an observed order of about 0.35).
+pub(crate) fn fed_cells(length_to_diameter: f64) -> (usize, usize) {
+    if length_to_diameter <= 0.3 + 1e-9 {
+        (360, 20)
+    } else {
+        (90, 20)
+    }
+}
+
+/// The name the FMU's `cavitation` enumeration (and the CLI) give `cavitation`.
+pub(crate) fn cavitation_name(cavitation: Cavitation) -> &'static str {
+    match cavitation {
+        Cavitation::Reynolds => "reynolds",
+        Cavitation::Clip => "clip",
+        Cavitation::MassConserving => "mass_conserving",
+    }
+}
+
 /// How the two models are coupled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CaseCoupling {
@@ -107,12 +132,40 @@ impl Case {
     /// one a mass-conserving film starves (the oil leaving through the ends never comes back),
     /// so the Reynolds film it is compared with gets the same feed.
     pub fn fed_pin(cavitation: Cavitation, length_to_diameter: f64) -> Self {
-        let mut case = Self::paper(ModelChoice::Finite, length_to_diameter);
-        case.finite.supply = PIN_FEED;
-        case.finite.cavitation = cavitation;
-        case.coupling = CaseCoupling::Fmi(Coupling::linearized_for(
-            cavitation == Cavitation::MassConserving,
-        ));
+        Self::paper(ModelChoice::Finite, length_to_diameter).with_fed_pin(cavitation)
+    }
+
+    /// This case with the Finite model fed as the study's fed films are ([`PIN_FEED`], with
+    /// `cavitation`); its other Finite options, FMUs, revolutions and tolerances are kept. A
+    /// mass-conserving film's linearised coupling becomes `Coupling::linearized_for(true)` (the
+    /// tighter default tolerance of a film state); any other coupling is kept.
+    fn with_fed_pin(mut self, cavitation: Cavitation) -> Self {
+        self.model = ModelChoice::Finite;
+        self.finite.supply = PIN_FEED;
+        self.finite.cavitation = cavitation;
+        if cavitation == Cavitation::MassConserving
+            && matches!(
+                self.coupling,
+                CaseCoupling::Fmi(Coupling::Linearized { .. })
+            )
+        {
+            self.coupling = CaseCoupling::Fmi(Coupling::linearized_for(true));
+        }
+        self
+    }
+
+    /// [`Case::fed_pin`] on the study's cells: the fed film as `cosim reproduce` runs it
+    /// (see [`Case::with_fed_pin_on_study_cells`]).
+    pub fn fed_pin_on_study_cells(cavitation: Cavitation, length_to_diameter: f64) -> Self {
+        Self::paper(ModelChoice::Finite, length_to_diameter).with_fed_pin_on_study_cells(cavitation)
+    }
+
+    /// This case fed as [`Case::fed_pin`] is, on the study's cells at its L/D (`fed_cells`,
+    /// fixed in the bearing).
+    pub fn with_fed_pin_on_study_cells(self, cavitation: Cavitation) -> Self {
+        let mut case = self.with_fed_pin(cavitation);
+        case.finite.mesh = FiniteMesh::Paper;
+        (case.finite.n_theta, case.finite.n_z) = fed_cells(case.length_to_diameter());
         case
     }
 
@@ -160,11 +213,7 @@ impl Case {
             Quadrature::Exact => ("exact", 100),
             Quadrature::Rectangle { points } => ("rectangle", points as i32),
         };
-        let cavitation = match self.finite.cavitation {
-            Cavitation::Reynolds => "reynolds",
-            Cavitation::Clip => "clip",
-            Cavitation::MassConserving => "mass_conserving",
-        };
+        let cavitation = cavitation_name(self.finite.cavitation);
         let mesh = match self.finite.mesh {
             FiniteMesh::Adaptive => "adaptive",
             FiniteMesh::Uniform => "uniform",
@@ -275,4 +324,25 @@ pub struct CaseResult {
     /// [`crate::master::CouplingStats::force_reversals`]).
     pub force_reversals: Option<usize>,
     pub wall_s: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_study_cells_are_the_fed_pin_on_a_fixed_mesh() {
+        for (ld, cells) in [(0.2, (360, 20)), (0.3, (360, 20)), (0.5, (90, 20))] {
+            for cavitation in [Cavitation::Reynolds, Cavitation::MassConserving] {
+                let fed = Case::fed_pin(cavitation, ld);
+                let on_cells = Case::fed_pin_on_study_cells(cavitation, ld);
+                let mut expected = fed.finite;
+                expected.mesh = FiniteMesh::Paper;
+                (expected.n_theta, expected.n_z) = cells;
+                assert_eq!(on_cells.finite, expected, "L/D {ld}");
+                assert_eq!(on_cells.coupling, fed.coupling, "L/D {ld}");
+                assert_eq!(on_cells.model, ModelChoice::Finite);
+            }
+        }
+    }
 }

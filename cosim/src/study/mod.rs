@@ -17,6 +17,16 @@ pub use case::{Case, CaseCoupling, CaseResult, ModelChoice, PIN_FEED};
 
 use std::time::Instant;
 
+/// `field` as a CSV field: quoted (its quotes doubled) when it holds a comma or a quote (the
+/// labels of the fed cases do).
+pub(crate) fn csv_field(field: &str) -> String {
+    if field.contains([',', '"']) {
+        format!("\"{}\"", field.replace('"', "\"\""))
+    } else {
+        field.to_string()
+    }
+}
+
 use crate::master::{self, MasterError};
 
 /// The bearing of `case` for [`master::operating_points`]: its FMU and the parameters a run sets.
@@ -50,9 +60,14 @@ pub fn run_case(case: &Case, progress: &mut dyn FnMut(f64)) -> Result<CaseResult
 mod monolithic {
     use super::*;
     use crate::master::EngineeringOutputs;
-    use lubejoint::mechanism::{simulate, End, Sampling, SimulationOptions, Tolerances};
-    use lubejoint::physics::{Film, FilmModel, Kinematics};
+    use lubejoint::mechanism::{
+        simulate, End, EvalError, Sampling, SimulationError, SimulationOptions, Tolerances,
+    };
+    use lubejoint::physics::{Film, FilmError, FilmModel, Kinematics};
     use nalgebra::Vector2;
+
+    const MONOLITHIC_ADVICE: &str = "it did so with the integrator's smallest step (the film \
+         cannot carry this load, or its mesh is too coarse for a film this thin)";
 
     /// The same case as one ODE with the film model inside (no FMI): the coupling reference.
     pub fn run(
@@ -81,7 +96,23 @@ mod monolithic {
                 case.mechanism.drive.initial_speed_rad_s(),
             ),
         };
-        let series = simulate(&mut film, &case.mechanism, &options).map_err(|e| invalid(&e))?;
+        let series =
+            simulate(&mut film, &case.mechanism, &options).map_err(|error| match error {
+                // The journal reached the clearance: the same failure as through the FMUs, so that
+                // the study and the bench treat a collapse alike whatever the coupling.
+                SimulationError::StepTooSmall {
+                    t_s,
+                    state,
+                    last: Some(EvalError::Film(FilmError::FilmCollapse { .. })),
+                    ..
+                } => MasterError::FilmCollapse {
+                    t_s,
+                    e_m: state.e_m,
+                    v_m_s: state.v_m_s,
+                    advice: MONOLITHIC_ADVICE,
+                },
+                other => invalid(&other),
+            })?;
         progress(case.end_time_s());
         // The engineering outputs at each sample, from the same film model at the recorded
         // state (the monolithic run integrates the force only).
@@ -129,5 +160,17 @@ mod monolithic {
             force_reversals: None,
             wall_s: start.elapsed().as_secs_f64(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::csv_field;
+
+    #[test]
+    fn csv_fields_with_commas_or_quotes_are_quoted() {
+        assert_eq!(csv_field("dynamic"), "dynamic");
+        assert_eq!(csv_field("a, b"), "\"a, b\"");
+        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
     }
 }

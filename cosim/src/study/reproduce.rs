@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 use super::errors::{Basis, Reading};
 use super::fidelity::{self, FidelityRow};
 use super::{
-    errors, paper, plots, run_case, Case, CaseCoupling, CaseResult, ModelChoice, PIN_FEED,
+    case::fed_cells, csv_field, errors, paper, plots, run_case, Case, CaseCoupling, CaseResult,
+    ModelChoice,
 };
 use crate::master::{CommunicationPoint, Coupling, MasterError};
-use lubejoint::physics::{BearingGeometry, Cavitation, FiniteMesh, FiniteOptions};
+use lubejoint::physics::{BearingGeometry, Cavitation, FiniteMesh};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -49,26 +50,11 @@ enum Reference {
     PaperMesh,
     /// The mesh-converged solution: the adaptive mesh at accuracy 1e-3.
     Converged,
-    /// The Reynolds film fed as the mass-conserving one is ([`PIN_FEED`]), on its mesh.
+    /// The Reynolds film fed as the mass-conserving one is ([`PIN_FEED`](super::PIN_FEED)), on
+    /// its mesh.
     FedReynolds,
-    /// The mass-conserving (JFO) film, fed ([`PIN_FEED`]).
+    /// The mass-conserving (JFO) film, fed ([`PIN_FEED`](super::PIN_FEED)).
     MassConserving,
-}
-
-/// Cells of the fed films at `length_to_diameter`, fixed in the bearing (the mass-conserving
-/// film's content lives on them). 4° in θ (about 0.5 % in F by the fixed mesh's measured
-/// error 40 / n_θ²), and 1° where the mass-conserving film is thinnest, which needs them: the
-/// fifth revolution's h_min of the fed pin with 90 / 180 / 360 / 720 cells around is 0.175 /
-/// 0.161 / 0.147 / 0.136 µm at L/D 0.3, and 0.053 / 0.056 / 0.050 µm at L/D 0.2, where 90
-/// cells take five times as long as 360 (the Reynolds film's: 0.226 / 0.225 / 0.225 and
-/// 0.125 / 0.124 / 0.123 µm on 90 / 180 / 360; docs/results.md). 720 cells would cost four
-/// times 360 for a minimum still not converged (an observed order of about 0.35).
-fn fed_cells(length_to_diameter: f64) -> (usize, usize) {
-    if length_to_diameter <= 0.3 + 1e-9 {
-        (360, 20)
-    } else {
-        (90, 20)
-    }
 }
 
 impl Reference {
@@ -100,32 +86,31 @@ impl Reference {
         }
     }
 
-    /// The Finite options of this reference at `length_to_diameter`, from the template's
-    /// (cavitation, tolerance).
-    fn options(self, template: &FiniteOptions, length_to_diameter: f64) -> FiniteOptions {
-        let mut options = *template;
+    /// The Finite case of this reference at `length_to_diameter`, from the template's (FMUs,
+    /// revolutions, coupling, cavitation and tolerance; the fed films' as
+    /// [`Case::with_fed_pin_on_study_cells`] sets them).
+    fn case(self, template: &Case, length_to_diameter: f64) -> Case {
+        let mut case = template.clone();
+        case.model = ModelChoice::Finite;
+        case.geometry = BearingGeometry::paper(length_to_diameter);
         match self {
             Reference::PaperMesh => {
-                options.mesh = FiniteMesh::Paper;
-                options.n_theta = 30;
-                options.n_z = 30;
+                case.finite.mesh = FiniteMesh::Paper;
+                case.finite.n_theta = 30;
+                case.finite.n_z = 30;
             }
             Reference::Converged => {
-                options.mesh = FiniteMesh::Adaptive;
-                options.accuracy = 1e-3;
+                case.finite.mesh = FiniteMesh::Adaptive;
+                case.finite.accuracy = 1e-3;
             }
-            Reference::FedReynolds | Reference::MassConserving => {
-                options.mesh = FiniteMesh::Paper;
-                (options.n_theta, options.n_z) = fed_cells(length_to_diameter);
-                options.supply = PIN_FEED;
-                options.cavitation = if self == Reference::MassConserving {
-                    Cavitation::MassConserving
-                } else {
-                    Cavitation::Reynolds
-                };
+            Reference::FedReynolds => {
+                return case.with_fed_pin_on_study_cells(Cavitation::Reynolds);
+            }
+            Reference::MassConserving => {
+                return case.with_fed_pin_on_study_cells(Cavitation::MassConserving);
             }
         }
-        options
+        case
     }
 }
 
@@ -175,23 +160,17 @@ pub fn reproduce(
                 vec![None]
             };
             for reference in references {
-                let mut case = options.template.clone();
-                case.model = model;
-                case.geometry = BearingGeometry::paper(ld);
-                let label = match reference {
-                    Some(reference) => {
-                        case.finite = reference.options(&options.template.finite, ld);
-                        if reference == Reference::MassConserving
-                            && matches!(
-                                case.coupling,
-                                CaseCoupling::Fmi(Coupling::Linearized { .. })
-                            )
-                        {
-                            case.coupling = CaseCoupling::Fmi(Coupling::linearized_for(true));
-                        }
-                        reference.label().to_string()
+                let (case, label) = match reference {
+                    Some(reference) => (
+                        reference.case(&options.template, ld),
+                        reference.label().to_string(),
+                    ),
+                    None => {
+                        let mut case = options.template.clone();
+                        case.model = model;
+                        case.geometry = BearingGeometry::paper(ld);
+                        (case, model.name().to_string())
                     }
-                    None => model.name().to_string(),
                 };
                 on_case(&format!("{label} at L/D = {ld}"));
                 let result = match run_case(&case, progress) {
@@ -223,10 +202,7 @@ pub fn reproduce(
         // Table 8: the Dynamic model against the FVM solution of the short-bearing equation.
         if (ld - 0.2).abs() < 1e-9 && options.models.contains(&ModelChoice::Dynamic) {
             for reference in Reference::ALL {
-                let mut case = options.template.clone();
-                case.model = ModelChoice::Finite;
-                case.geometry = BearingGeometry::paper(ld);
-                case.finite = reference.options(&options.template.finite, ld);
+                let mut case = reference.case(&options.template, ld);
                 case.finite.circumferential_flow = false;
                 // The FMU does not expose this research option, so these runs are monolithic.
                 case.coupling = CaseCoupling::Monolithic;
@@ -353,7 +329,7 @@ fn write_outputs(
                         writeln!(
                             errors_csv,
                             "{ld},{},{},{},{},{},{:.3},{:.3},{:.3},{:.3}",
-                            run.label,
+                            csv_field(&run.label),
                             reference.name(),
                             // Table 8's references solve the short-bearing equation.
                             if short { "short_bearing" } else { "reynolds" },
@@ -500,7 +476,12 @@ fn write_outputs(
             writeln!(
                 timings_csv,
                 "{},{},{},{:.4},{},{}",
-                run.ld, run.label, run.coupling, r.wall_s, r.steps, r.force_evaluations
+                run.ld,
+                csv_field(&run.label),
+                run.coupling,
+                r.wall_s,
+                r.steps,
+                r.force_evaluations
             )
             .unwrap();
             let ratio = dynamic.map(|d| r.wall_s / d.result.wall_s);
