@@ -17,6 +17,8 @@ pub use case::{Case, CaseCoupling, CaseResult, ModelChoice, PIN_FEED};
 
 use std::time::Instant;
 
+use crate::master::{self, MasterError};
+
 /// `field` as a CSV field: quoted (its quotes doubled) when it holds a comma or a quote (the
 /// labels of the fed cases do).
 pub(crate) fn csv_field(field: &str) -> String {
@@ -26,8 +28,6 @@ pub(crate) fn csv_field(field: &str) -> String {
         field.to_string()
     }
 }
-
-use crate::master::{self, MasterError};
 
 /// The bearing of `case` for [`master::operating_points`]: its FMU and the parameters a run sets.
 pub fn operating_point_setup(case: &Case) -> master::OperatingPointSetup {

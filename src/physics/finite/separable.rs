@@ -577,7 +577,8 @@ impl Separable {
     }
 
     /// p on the cells from mode coefficients `q` (a `mode_solution`, or a linear combination
-    /// of them): on every column, or only on `columns` (the rest of `p` left as it was).
+    /// of them): on every column, or only on `columns` (ascending; the rest of `p` left as it
+    /// was).
     /// 0 on the removed columns and the partial cells.
     pub fn to_cells(
         &self,
@@ -608,23 +609,14 @@ impl Separable {
             }
         };
         match columns {
-            None => {
-                for (k, column) in p.chunks_exact_mut(m).enumerate() {
-                    column_to_cells(k, column);
-                }
-                for &c in &self.partial {
-                    p[c] = 0.0;
-                }
-            }
-            Some(columns) => {
-                for &k in columns {
-                    column_to_cells(k, &mut p[k * m..(k + 1) * m]);
-                }
-                for &c in &self.partial {
-                    if columns.contains(&(c / m)) {
-                        p[c] = 0.0;
-                    }
-                }
+            None => (0..p.len() / m).for_each(|k| column_to_cells(k, &mut p[k * m..(k + 1) * m])),
+            Some(columns) => columns
+                .iter()
+                .for_each(|&k| column_to_cells(k, &mut p[k * m..(k + 1) * m])),
+        }
+        for &c in &self.partial {
+            if columns.is_none_or(|columns| columns.binary_search(&(c / m)).is_ok()) {
+                p[c] = 0.0;
             }
         }
     }
